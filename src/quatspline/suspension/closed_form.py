@@ -1,0 +1,231 @@
+"""Closed-form double-wishbone chain driven by the lower-arm angle.
+
+Every step is explicit, so the chain is exact to rounding:
+
+1. lower ball joint ``L``: rotation of its design position by the lower-arm
+   angle ``theta`` (rad, right-handed about the unit axis from
+   ``lower_arm_rear`` to ``lower_arm_front``) -- a point on a circle;
+2. upper ball joint ``U``: intersection of the spheres about
+   ``upper_arm_front``, ``upper_arm_rear`` (upper-arm radii) and ``L``
+   (ball-joint distance);
+3. tie-rod outer point ``T``: intersection of the spheres about ``L``, ``U``
+   (rigid upright) and ``tie_rod_inner`` (tie-rod length; rack fixed);
+4. upright rotation ``R = F(theta) F(0)^T`` with ``F`` the orthonormal frame
+   of ``a = U - L``, ``b = T - L`` (``e1 = a/|a|``, ``e3 = a x b/|a x b|``);
+   wheel centre ``W = L + R (W0 - L0)``.
+
+Branch choice (fixed, documented): each three-sphere intersection has two
+mirror-image solutions about the plane of its three centres ``(c1, c2, c3)``;
+we keep the one on the same side as at the design pose, i.e. the sign of
+``(P - c1) . ((c2 - c1) x (c3 - c1))`` is that of the design hardpoint. With
+the centre orders of steps 2 and 3 this is the assembly mode of the given
+design; it is never switched along the motion.
+
+Derivatives with respect to ``theta`` come from the implicit function theorem
+on the sphere constraints (:func:`._vec.sphere_point_rates`) and from the
+rigid-body relation ``A' = [w]x A`` (:func:`._vec.rigid_rates`), never from
+finite differences. Vectors are in mm, in the vehicle frame (x forward,
+y left, z up); angular rates here are per rad of ``theta`` in the space frame.
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from quatspline.suspension import _vec
+from quatspline.suspension.geometry import Geometry
+
+__all__ = ["ClosedFormChain"]
+
+#: Relative distance below which two points or an offset count as zero.
+_DEGENERATE = 1e-9
+#: Minimum |sine| of the design assembly angle (height over the plane of the
+#: sphere centres, divided by the first radius) for a movable mechanism.
+_TANGENT = 1e-6
+
+
+def _signed_height(p, c1, c2, c3) -> float:
+    n = np.cross(c2 - c1, c3 - c1)
+    return float(np.dot(p - c1, n) / np.linalg.norm(n))
+
+
+class ClosedFormChain:
+    """Exact positions and theta-derivatives of the double-wishbone chain.
+
+    Parameters
+    ----------
+    geometry : Geometry
+        Hardpoints in mm.
+
+    Raises
+    ------
+    ValueError
+        For a degenerate geometry: coincident pivots, a ball joint on its arm
+        axis, collinear sphere centres, or a design pose at the reach limit
+        (ball joints as far apart as the arms allow: tangent spheres).
+    """
+
+    def __init__(self, geometry: Geometry):
+        g = geometry.hardpoints
+        self.geometry = geometry
+        scale = max(float(np.linalg.norm(v)) for v in g.values())
+        scale = max(scale, float(np.ptp(np.stack(list(g.values())), axis=0).max()))
+        tol = _DEGENERATE * scale
+        name = geometry.name
+
+        for a, b in [
+            ("lower_arm_front", "lower_arm_rear"),
+            ("upper_arm_front", "upper_arm_rear"),
+            ("lower_ball_joint", "upper_ball_joint"),
+            ("tie_rod_inner", "tie_rod_outer"),
+        ]:
+            if np.linalg.norm(g[a] - g[b]) <= tol:
+                raise ValueError(f"geometry {name!r}: degenerate, {a} and {b} coincide")
+
+        axis = g["lower_arm_front"] - g["lower_arm_rear"]
+        self.u = axis / np.linalg.norm(axis)
+        r = g["lower_ball_joint"] - g["lower_arm_front"]
+        self.r_perp = r - np.dot(r, self.u) * self.u
+        if np.linalg.norm(self.r_perp) <= tol:
+            raise ValueError(
+                f"geometry {name!r}: degenerate, lower_ball_joint lies on the lower-arm pivot axis"
+            )
+        self.q = np.cross(self.u, self.r_perp)
+        self.l0 = g["lower_ball_joint"]
+
+        self.uca = (g["upper_arm_front"], g["upper_arm_rear"])
+        self.tri = g["tie_rod_inner"]
+        self.w0 = g["wheel_center"] - self.l0
+
+        def dist(a, b):
+            return float(np.linalg.norm(g[a] - g[b]))
+
+        self.r_u = (
+            dist("upper_ball_joint", "upper_arm_front"),
+            dist("upper_ball_joint", "upper_arm_rear"),
+            dist("upper_ball_joint", "lower_ball_joint"),
+        )
+        self.r_t = (
+            dist("tie_rod_outer", "lower_ball_joint"),
+            dist("tie_rod_outer", "upper_ball_joint"),
+            dist("tie_rod_outer", "tie_rod_inner"),
+        )
+        self.sign_u = self._branch(
+            "upper_ball_joint",
+            ("upper_arm_front", "upper_arm_rear", "lower_ball_joint"),
+            g,
+            tol,
+            "the upper ball joint is at the reach limit of the upper arm (ball joints too far "
+            "apart to move: tangent spheres at the design pose)",
+        )
+        self.sign_t = self._branch(
+            "tie_rod_outer",
+            ("lower_ball_joint", "upper_ball_joint", "tie_rod_inner"),
+            g,
+            tol,
+            "the tie-rod outer point is at the reach limit of the tie rod (tangent spheres at "
+            "the design pose)",
+        )
+        a0 = g["upper_ball_joint"] - self.l0
+        b0 = g["tie_rod_outer"] - self.l0
+        if np.linalg.norm(np.cross(a0, b0)) <= _TANGENT * np.linalg.norm(a0) * np.linalg.norm(b0):
+            raise ValueError(
+                f"geometry {name!r}: degenerate, lower_ball_joint, upper_ball_joint and "
+                "tie_rod_outer are collinear (upright orientation undefined)"
+            )
+
+        # Reference frame and wheel centre from the chain itself at theta = 0, so
+        # that R(0) = F(0) F(0)^T and travel(0) = 0 hold to rounding (twice: the
+        # wheel centre needs the reference frame).
+        self.frame0 = np.eye(3)
+        self.wheel0 = np.zeros(3)
+        self.frame0 = self.evaluate(np.zeros(1), order=0).frame[0]
+        self.wheel0 = self.evaluate(np.zeros(1), order=0).wheel_center[0].copy()
+
+    def _branch(self, point, centres, g, tol, tangent_msg) -> float:
+        c1, c2, c3 = (g[c] for c in centres)
+        n = np.linalg.norm(np.cross(c2 - c1, c3 - c1))
+        if n <= tol * max(np.linalg.norm(c2 - c1), np.linalg.norm(c3 - c1)):
+            raise ValueError(
+                f"geometry {self.geometry.name!r}: degenerate, sphere centres "
+                f"{', '.join(centres)} for {point} are collinear"
+            )
+        h = _signed_height(g[point], c1, c2, c3)
+        if abs(h) <= _TANGENT * np.linalg.norm(g[point] - c1):
+            raise ValueError(f"geometry {self.geometry.name!r}: cannot assemble, {tangent_msg}")
+        return float(np.sign(h))
+
+    def evaluate(self, theta: np.ndarray, order: int = 2) -> SimpleNamespace:
+        """Chain state at lower-arm angles ``theta`` (rad, shape (n,)).
+
+        Parameters
+        ----------
+        theta : ndarray, shape (n,)
+            Lower-arm angles in rad.
+        order : {0, 1, 2}
+            Highest theta-derivative to compute.
+
+        Returns
+        -------
+        SimpleNamespace
+            ``lower_ball_joint, upper_ball_joint, tie_rod_outer, wheel_center``
+            (n, 3) mm; ``frame`` and ``matrix`` (n, 3, 3) (upright frame and
+            rotation from the design pose); ``h2_u, h2_t`` normalised squared
+            assembly heights (< 0: cannot assemble); ``sin_ab`` (n,);
+            ``travel`` (n,) mm. For ``order >= 1``: ``d_*`` point derivatives
+            (mm/rad), ``omega`` (n, 3) space-frame rate (rad/rad), ``asym``
+            rigidity self-check, ``d_travel``. For ``order == 2``: ``dd_*``,
+            ``alpha`` and ``dd_travel``.
+        """
+        th = np.asarray(theta, dtype=float)[:, None]
+        s, c1 = np.sin(th), -2.0 * np.sin(0.5 * th) ** 2  # c1 = cos(th) - 1, no cancellation
+        lbj = self.l0 + c1 * self.r_perp + s * self.q
+        ubj, h2u = _vec.trilaterate(self.uca[0], self.uca[1], lbj, *self.r_u, self.sign_u)
+        tro, h2t = _vec.trilaterate(lbj, ubj, self.tri, *self.r_t, self.sign_t)
+        a, b = ubj - lbj, tro - lbj
+        frame = _vec.frame(a, b)
+        mat = frame @ self.frame0.T
+        lw = mat @ self.w0
+        wc = lbj + lw
+        out = SimpleNamespace(
+            theta=th[:, 0],
+            lower_ball_joint=lbj,
+            upper_ball_joint=ubj,
+            tie_rod_outer=tro,
+            wheel_center=wc,
+            frame=frame,
+            matrix=mat,
+            h2_u=h2u / self.r_u[0] ** 2,
+            h2_t=h2t / self.r_t[0] ** 2,
+            sin_ab=_vec.norm(np.cross(a, b)) / (_vec.norm(a) * _vec.norm(b)),
+            travel=wc[:, 2] - self.wheel0[2],
+        )
+        if order < 1:
+            return out
+        cth = np.cos(th)
+        dl = -s * self.r_perp + cth * self.q
+        ddl = -(cth * self.r_perp + s * self.q) if order >= 2 else None
+        zero = np.zeros(3)
+        du, ddu = _vec.sphere_point_rates(
+            ubj, (*self.uca, lbj), (zero, zero, dl), None if ddl is None else (zero, zero, ddl)
+        )
+        dt, ddt = _vec.sphere_point_rates(
+            tro, (lbj, ubj, self.tri), (dl, du, zero), None if ddl is None else (ddl, ddu, zero)
+        )
+        da, db = du - dl, dt - dl
+        dda = None if ddl is None else ddu - ddl
+        ddb = None if ddl is None else ddt - ddl
+        with np.errstate(invalid="ignore", over="ignore"):
+            w, al, asym = _vec.rigid_rates(a, b, da, db, dda, ddb)
+            dwc = dl + np.cross(w, lw)
+        out.d_lower_ball_joint, out.d_upper_ball_joint, out.d_tie_rod_outer = dl, du, dt
+        out.d_wheel_center, out.omega, out.asym, out.d_travel = dwc, w, asym, dwc[:, 2]
+        if order < 2:
+            return out
+        with np.errstate(invalid="ignore", over="ignore"):
+            ddwc = ddl + np.cross(al, lw) + np.cross(w, np.cross(w, lw))
+        out.dd_lower_ball_joint, out.dd_upper_ball_joint, out.dd_tie_rod_outer = ddl, ddu, ddt
+        out.dd_wheel_center, out.alpha, out.dd_travel = ddwc, al, ddwc[:, 2]
+        return out
