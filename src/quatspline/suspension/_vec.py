@@ -123,9 +123,11 @@ def vee_of_skew_part(m: np.ndarray) -> np.ndarray:
 def rigid_rates(a, b, da, db, dda=None, ddb=None):
     """Angular velocity (and acceleration) of a rigid body from two body-fixed vectors.
 
-    With ``A = [a, b, a x b]`` (columns) and ``A' = [w]x A``, ``w`` is the vee
-    of the skew part of ``A' A^-1``; likewise ``A'' = ([al]x + [w]x^2) A`` gives
-    ``al`` as the vee of the skew part of ``A'' A^-1`` (``[w]x^2`` is symmetric).
+    With ``A = [a, b, c]`` (columns, ``c = a x b``) and ``A' = [w]x A``, ``w``
+    is the vee of the skew part of ``A' A^-1``; likewise
+    ``A'' = ([al]x + [w]x^2) A`` gives ``al`` as the vee of the skew part of
+    ``A'' A^-1`` (``[w]x^2`` is symmetric). ``A^-1`` has the rows
+    ``b x c, c x a, c`` over ``|c|^2``, so any float dtype works (no LAPACK).
     All vectors in the same (space) frame; derivatives with respect to any
     common parameter.
 
@@ -138,14 +140,57 @@ def rigid_rates(a, b, da, db, dda=None, ddb=None):
         self-check of the point rates.
     """
     c = np.cross(a, b)
+    inv_rows = (np.cross(b, c), np.cross(c, a), c)
+    c2 = dot(c, c)
+
+    def times_inv(cols):
+        return (
+            sum(np.einsum("...i,...j->...ij", x, r) for x, r in zip(cols, inv_rows, strict=True))
+            / (c2[..., None, None])
+        )
+
     dc = np.cross(da, b) + np.cross(a, db)
-    mat = np.stack([a, b, c], axis=-1)
-    inv = np.linalg.inv(mat)
-    m1 = np.stack([da, db, dc], axis=-1) @ inv
+    m1 = times_inv((da, db, dc))
     w = vee_of_skew_part(m1)
-    asym = np.linalg.norm(0.5 * (m1 + np.swapaxes(m1, -1, -2)), axis=(-2, -1))
+    sym = 0.5 * (m1 + np.swapaxes(m1, -1, -2))
+    asym = np.sqrt(np.einsum("...ij,...ij->...", sym, sym))
     if dda is None:
         return w, None, asym
     ddc = np.cross(dda, b) + 2.0 * np.cross(da, db) + np.cross(a, ddb)
-    m2 = np.stack([dda, ddb, ddc], axis=-1) @ inv
-    return w, vee_of_skew_part(m2), asym
+    return w, vee_of_skew_part(times_inv((dda, ddb, ddc))), asym
+
+
+def quat_from_matrix(m: np.ndarray) -> np.ndarray:
+    """Unit quaternions ``(x, y, z, w)`` of rotation matrices, in the dtype of ``m``.
+
+    Shepperd's method (the largest of ``w, x, y, z`` is computed from the
+    diagonal, the others from off-diagonal sums), like scipy but dtype-generic
+    so that it can run in extended precision; ``w >= 0`` is not enforced.
+    """
+    d0, d1, d2 = m[..., 0, 0], m[..., 1, 1], m[..., 2, 2]
+    tr = d0 + d1 + d2
+    choice = np.argmax(np.stack([d0, d1, d2, tr], axis=-1), axis=-1)
+    q = np.empty(m.shape[:-2] + (4,), dtype=m.dtype)
+    for k in range(3):
+        sel = choice == k
+        if not np.any(sel):
+            continue
+        mm = m[sel]
+        i, j, h = k, (k + 1) % 3, (k + 2) % 3
+        qi = 1.0 - tr[sel] + 2.0 * mm[:, i, i]
+        qk = np.empty((mm.shape[0], 4), dtype=m.dtype)
+        qk[:, i] = qi
+        qk[:, j] = mm[:, j, i] + mm[:, i, j]
+        qk[:, h] = mm[:, h, i] + mm[:, i, h]
+        qk[:, 3] = mm[:, h, j] - mm[:, j, h]
+        q[sel] = qk
+    sel = choice == 3
+    if np.any(sel):
+        mm = m[sel]
+        qk = np.empty((mm.shape[0], 4), dtype=m.dtype)
+        qk[:, 0] = mm[:, 2, 1] - mm[:, 1, 2]
+        qk[:, 1] = mm[:, 0, 2] - mm[:, 2, 0]
+        qk[:, 2] = mm[:, 1, 0] - mm[:, 0, 1]
+        qk[:, 3] = 1.0 + tr[sel]
+        q[sel] = qk
+    return q / norm(q)[..., None]

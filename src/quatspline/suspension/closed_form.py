@@ -26,6 +26,15 @@ on the sphere constraints (:func:`._vec.sphere_point_rates`) and from the
 rigid-body relation ``A' = [w]x A`` (:func:`._vec.rigid_rates`), never from
 finite differences. Vectors are in mm, in the vehicle frame (x forward,
 y left, z up); angular rates here are per rad of ``theta`` in the space frame.
+
+Precision: the chain is evaluated in :data:`WORKING_DTYPE` (``np.longdouble``,
+the 64-bit-mantissa x87 format on x86-64 Linux) from the float64 hardpoints,
+and rounded to float64 only at the public API. The double-precision chain
+alone loses ~10 ulp in orientation (coordinates ~1 m, trilateration), which
+would dominate 1e-12 relative spacing of 1e-3 rad angles; in extended
+precision the results are correctly rounded up to ~1 ulp. Where
+``longdouble`` is just ``double`` the code still runs, at double accuracy
+(:data:`EXTENDED` is then False).
 """
 
 from __future__ import annotations
@@ -37,7 +46,12 @@ import numpy as np
 from quatspline.suspension import _vec
 from quatspline.suspension.geometry import Geometry
 
-__all__ = ["ClosedFormChain"]
+__all__ = ["EXTENDED", "WORKING_DTYPE", "ClosedFormChain"]
+
+#: Floating type of the chain evaluation.
+WORKING_DTYPE = np.longdouble
+#: True where ``WORKING_DTYPE`` is more precise than float64.
+EXTENDED = bool(np.finfo(WORKING_DTYPE).eps < np.finfo(np.float64).eps)
 
 #: Relative distance below which two points or an offset count as zero.
 _DEGENERATE = 1e-9
@@ -67,6 +81,9 @@ class ClosedFormChain:
         (ball joints as far apart as the arms allow: tangent spheres).
     """
 
+    _U_CENTRES = ("upper_arm_front", "upper_arm_rear", "lower_ball_joint")
+    _T_CENTRES = ("lower_ball_joint", "upper_ball_joint", "tie_rod_inner")
+
     def __init__(self, geometry: Geometry):
         g = geometry.hardpoints
         self.geometry = geometry
@@ -85,36 +102,15 @@ class ClosedFormChain:
                 raise ValueError(f"geometry {name!r}: degenerate, {a} and {b} coincide")
 
         axis = g["lower_arm_front"] - g["lower_arm_rear"]
-        self.u = axis / np.linalg.norm(axis)
+        axis = axis / np.linalg.norm(axis)
         r = g["lower_ball_joint"] - g["lower_arm_front"]
-        self.r_perp = r - np.dot(r, self.u) * self.u
-        if np.linalg.norm(self.r_perp) <= tol:
+        if np.linalg.norm(r - np.dot(r, axis) * axis) <= tol:
             raise ValueError(
                 f"geometry {name!r}: degenerate, lower_ball_joint lies on the lower-arm pivot axis"
             )
-        self.q = np.cross(self.u, self.r_perp)
-        self.l0 = g["lower_ball_joint"]
-
-        self.uca = (g["upper_arm_front"], g["upper_arm_rear"])
-        self.tri = g["tie_rod_inner"]
-        self.w0 = g["wheel_center"] - self.l0
-
-        def dist(a, b):
-            return float(np.linalg.norm(g[a] - g[b]))
-
-        self.r_u = (
-            dist("upper_ball_joint", "upper_arm_front"),
-            dist("upper_ball_joint", "upper_arm_rear"),
-            dist("upper_ball_joint", "lower_ball_joint"),
-        )
-        self.r_t = (
-            dist("tie_rod_outer", "lower_ball_joint"),
-            dist("tie_rod_outer", "upper_ball_joint"),
-            dist("tie_rod_outer", "tie_rod_inner"),
-        )
         self.sign_u = self._branch(
             "upper_ball_joint",
-            ("upper_arm_front", "upper_arm_rear", "lower_ball_joint"),
+            self._U_CENTRES,
             g,
             tol,
             "the upper ball joint is at the reach limit of the upper arm (ball joints too far "
@@ -122,27 +118,46 @@ class ClosedFormChain:
         )
         self.sign_t = self._branch(
             "tie_rod_outer",
-            ("lower_ball_joint", "upper_ball_joint", "tie_rod_inner"),
+            self._T_CENTRES,
             g,
             tol,
             "the tie-rod outer point is at the reach limit of the tie rod (tangent spheres at "
             "the design pose)",
         )
-        a0 = g["upper_ball_joint"] - self.l0
-        b0 = g["tie_rod_outer"] - self.l0
+        a0 = g["upper_ball_joint"] - g["lower_ball_joint"]
+        b0 = g["tie_rod_outer"] - g["lower_ball_joint"]
         if np.linalg.norm(np.cross(a0, b0)) <= _TANGENT * np.linalg.norm(a0) * np.linalg.norm(b0):
             raise ValueError(
                 f"geometry {name!r}: degenerate, lower_ball_joint, upper_ball_joint and "
                 "tie_rod_outer are collinear (upright orientation undefined)"
             )
 
+        # Working-precision copies of everything evaluate() uses.
+        x = WORKING_DTYPE
+        gx = {k: np.asarray(v, dtype=x) for k, v in g.items()}
+        ux = gx["lower_arm_front"] - gx["lower_arm_rear"]
+        self.u = ux / np.sqrt(np.dot(ux, ux))
+        rx = gx["lower_ball_joint"] - gx["lower_arm_front"]
+        self.r_perp = rx - np.dot(rx, self.u) * self.u
+        self.q = np.cross(self.u, self.r_perp)
+        self.l0 = gx["lower_ball_joint"]
+        self.uca = (gx["upper_arm_front"], gx["upper_arm_rear"])
+        self.tri = gx["tie_rod_inner"]
+        self.w0 = gx["wheel_center"] - self.l0
+
+        def distx(a, b):
+            return np.sqrt(np.dot(gx[a] - gx[b], gx[a] - gx[b]))
+
+        self.r_u = tuple(distx("upper_ball_joint", k) for k in self._U_CENTRES)
+        self.r_t = tuple(distx("tie_rod_outer", k) for k in self._T_CENTRES)
+
         # Reference frame and wheel centre from the chain itself at theta = 0, so
         # that R(0) = F(0) F(0)^T and travel(0) = 0 hold to rounding (twice: the
         # wheel centre needs the reference frame).
-        self.frame0 = np.eye(3)
-        self.wheel0 = np.zeros(3)
-        self.frame0 = self.evaluate(np.zeros(1), order=0).frame[0]
-        self.wheel0 = self.evaluate(np.zeros(1), order=0).wheel_center[0].copy()
+        self.frame0 = np.eye(3, dtype=x)
+        self.wheel0 = np.zeros(3, dtype=x)
+        self.frame0 = self.evaluate(np.zeros(1, dtype=x), order=0).frame[0]
+        self.wheel0 = self.evaluate(np.zeros(1, dtype=x), order=0).wheel_center[0].copy()
 
     def _branch(self, point, centres, g, tol, tangent_msg) -> float:
         c1, c2, c3 = (g[c] for c in centres)
@@ -170,16 +185,18 @@ class ClosedFormChain:
         Returns
         -------
         SimpleNamespace
+            Arrays of :data:`WORKING_DTYPE`:
             ``lower_ball_joint, upper_ball_joint, tie_rod_outer, wheel_center``
             (n, 3) mm; ``frame`` and ``matrix`` (n, 3, 3) (upright frame and
-            rotation from the design pose); ``h2_u, h2_t`` normalised squared
+            rotation from the design pose), ``quat`` (n, 4) its scalar-last
+            quaternion; ``h2_u, h2_t`` normalised squared
             assembly heights (< 0: cannot assemble); ``sin_ab`` (n,);
             ``travel`` (n,) mm. For ``order >= 1``: ``d_*`` point derivatives
             (mm/rad), ``omega`` (n, 3) space-frame rate (rad/rad), ``asym``
             rigidity self-check, ``d_travel``. For ``order == 2``: ``dd_*``,
             ``alpha`` and ``dd_travel``.
         """
-        th = np.asarray(theta, dtype=float)[:, None]
+        th = np.asarray(theta, dtype=WORKING_DTYPE)[:, None]
         s, c1 = np.sin(th), -2.0 * np.sin(0.5 * th) ** 2  # c1 = cos(th) - 1, no cancellation
         lbj = self.l0 + c1 * self.r_perp + s * self.q
         ubj, h2u = _vec.trilaterate(self.uca[0], self.uca[1], lbj, *self.r_u, self.sign_u)
@@ -197,6 +214,7 @@ class ClosedFormChain:
             wheel_center=wc,
             frame=frame,
             matrix=mat,
+            quat=_vec.quat_from_matrix(mat),
             h2_u=h2u / self.r_u[0] ** 2,
             h2_t=h2t / self.r_t[0] ** 2,
             sin_ab=_vec.norm(np.cross(a, b)) / (_vec.norm(a) * _vec.norm(b)),
@@ -207,7 +225,7 @@ class ClosedFormChain:
         cth = np.cos(th)
         dl = -s * self.r_perp + cth * self.q
         ddl = -(cth * self.r_perp + s * self.q) if order >= 2 else None
-        zero = np.zeros(3)
+        zero = np.zeros(3, dtype=WORKING_DTYPE)
         du, ddu = _vec.sphere_point_rates(
             ubj, (*self.uca, lbj), (zero, zero, dl), None if ddl is None else (zero, zero, ddl)
         )

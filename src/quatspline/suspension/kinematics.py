@@ -156,7 +156,7 @@ class DoubleWishbone:
         """Lower-arm angle in rad (right-handed about rear -> front pivot axis) at ``travel`` mm."""
         t = self._travel(travel)
         th = self._map.theta(np.atleast_1d(t))
-        return th.reshape(t.shape)
+        return th.astype(float).reshape(t.shape)
 
     # ------------------------------------------------------------------ evaluation
     def state(self, travel) -> State:
@@ -187,6 +187,7 @@ class DoubleWishbone:
             "camber_deg": camber,
             "toe_deg": toe,
         }
+        fields = {k: np.asarray(v, dtype=float) for k, v in fields.items()}
         return self._finish(t, State, pose, fields)
 
     def pose(self, travel) -> Pose:
@@ -199,17 +200,16 @@ class DoubleWishbone:
     def _pose_from_chain(self, ts, c) -> dict:
         pts = {}
         for k in HARDPOINTS:
-            pts[k] = (
-                getattr(c, k)
-                if k in _MOVING
-                else np.broadcast_to(self.geometry[k], (ts.size, 3)).copy()
-            )
+            if k in _MOVING:
+                pts[k] = getattr(c, k).astype(float)
+            else:
+                pts[k] = np.broadcast_to(self.geometry[k], (ts.size, 3)).copy()
         return {
-            "travel": ts.copy(),
-            "rotation": Rotation.from_matrix(c.matrix),
-            "wheel_center": c.wheel_center,
+            "travel": ts.astype(float),
+            "rotation": Rotation.from_quat(c.quat.astype(float)),
+            "wheel_center": pts["wheel_center"],
             "points": pts,
-            "lower_arm_angle": c.theta,
+            "lower_arm_angle": c.theta.astype(float),
         }
 
     @staticmethod
@@ -241,7 +241,7 @@ class DoubleWishbone:
 
     # ------------------------------------------------------------------ alignment
     def _alignment(self, matrix: np.ndarray):
-        a = matrix @ self.geometry.spin_axis
+        a = matrix @ self.geometry.spin_axis.astype(matrix.dtype)
         camber = np.degrees(np.arctan2(-a[:, 2], np.hypot(a[:, 0], a[:, 1])))
         toe = np.degrees(np.arctan2(a[:, 0], a[:, 1]))
         return camber, toe
@@ -259,7 +259,7 @@ class DoubleWishbone:
         """
         t = self._travel(travel)
         c = self._chain.evaluate(self._map.theta(np.atleast_1d(t)), order=0)
-        return self._alignment(c.matrix)[0].reshape(t.shape)
+        return self._alignment(c.matrix)[0].astype(float).reshape(t.shape)
 
     def toe_deg(self, travel) -> np.ndarray:
         """Toe angle in degrees, toe-in positive (left wheel).
@@ -271,4 +271,4 @@ class DoubleWishbone:
         """
         t = self._travel(travel)
         c = self._chain.evaluate(self._map.theta(np.atleast_1d(t)), order=0)
-        return self._alignment(c.matrix)[1].reshape(t.shape)
+        return self._alignment(c.matrix)[1].astype(float).reshape(t.shape)
