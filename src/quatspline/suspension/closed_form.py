@@ -101,12 +101,21 @@ class ClosedFormChain:
             if np.linalg.norm(g[a] - g[b]) <= tol:
                 raise ValueError(f"geometry {name!r}: degenerate, {a} and {b} coincide")
 
-        axis = g["lower_arm_front"] - g["lower_arm_rear"]
-        axis = axis / np.linalg.norm(axis)
-        r = g["lower_ball_joint"] - g["lower_arm_front"]
-        if np.linalg.norm(r - np.dot(r, axis) * axis) <= tol:
+        for arm in ("lower", "upper"):
+            axis = g[f"{arm}_arm_front"] - g[f"{arm}_arm_rear"]
+            axis = axis / np.linalg.norm(axis)
+            r = g[f"{arm}_ball_joint"] - g[f"{arm}_arm_front"]
+            if np.linalg.norm(r - np.dot(r, axis) * axis) <= tol:
+                raise ValueError(
+                    f"geometry {name!r}: degenerate, {arm}_ball_joint lies on the {arm}-arm "
+                    "pivot axis"
+                )
+        a0 = g["upper_ball_joint"] - g["lower_ball_joint"]
+        b0 = g["tie_rod_outer"] - g["lower_ball_joint"]
+        if np.linalg.norm(np.cross(a0, b0)) <= _TANGENT * np.linalg.norm(a0) * np.linalg.norm(b0):
             raise ValueError(
-                f"geometry {name!r}: degenerate, lower_ball_joint lies on the lower-arm pivot axis"
+                f"geometry {name!r}: degenerate, lower_ball_joint, upper_ball_joint and "
+                "tie_rod_outer are collinear (upright orientation undefined)"
             )
         self.sign_u = self._branch(
             "upper_ball_joint",
@@ -124,14 +133,6 @@ class ClosedFormChain:
             "the tie-rod outer point is at the reach limit of the tie rod (tangent spheres at "
             "the design pose)",
         )
-        a0 = g["upper_ball_joint"] - g["lower_ball_joint"]
-        b0 = g["tie_rod_outer"] - g["lower_ball_joint"]
-        if np.linalg.norm(np.cross(a0, b0)) <= _TANGENT * np.linalg.norm(a0) * np.linalg.norm(b0):
-            raise ValueError(
-                f"geometry {name!r}: degenerate, lower_ball_joint, upper_ball_joint and "
-                "tie_rod_outer are collinear (upright orientation undefined)"
-            )
-
         # Working-precision copies of everything evaluate() uses.
         x = WORKING_DTYPE
         gx = {k: np.asarray(v, dtype=x) for k, v in g.items()}

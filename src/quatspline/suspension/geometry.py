@@ -81,7 +81,8 @@ class Geometry:
         Length unit of the published numbers (``"in"``, ``"m"`` ...).
     hardpoints : Mapping[str, ndarray]
         Read-only ``(3,)`` float arrays in mm, keys :data:`HARDPOINTS`;
-        x forward, y left, z up.
+        x forward, y left, z up. ``geometry[name]`` returns a writable copy
+        (scipy's ``Rotation.apply`` rejects read-only arrays).
     spin_axis : ndarray
         Read-only unit ``(3,)`` design spin axis of the wheel, pointing
         outboard; ``(0, 1, 0)`` unless the file gives one.
@@ -120,8 +121,8 @@ class Geometry:
         object.__setattr__(self, "spin_axis", _readonly(a / n))
 
     def __getitem__(self, name: str) -> np.ndarray:
-        """Hardpoint ``name`` in mm."""
-        return self.hardpoints[name]
+        """Hardpoint ``name`` in mm (a writable copy)."""
+        return np.array(self.hardpoints[name])
 
 
 def _vector(value, where: str) -> list[float]:

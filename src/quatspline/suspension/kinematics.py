@@ -142,12 +142,14 @@ class DoubleWishbone:
         flat = np.atleast_1d(t)
         bad = np.flatnonzero(~np.isfinite(flat))
         if bad.size:
-            raise ValueError(f"travel must be finite, got {flat[bad[0]]!r} at index {int(bad[0])}")
+            raise ValueError(
+                f"travel must be finite, got {float(flat[bad[0]])!r} at index {int(bad[0])}"
+            )
         lo, hi = self.travel_limits()
         out = np.flatnonzero((flat < lo) | (flat > hi))
         if out.size:
             raise ValueError(
-                f"travel {flat[out[0]]!r} mm is outside the reachable range "
+                f"travel {float(flat[out[0]])!r} mm is outside the reachable range "
                 f"[{lo:.6f}, {hi:.6f}] mm of geometry {self.geometry.name!r}"
             )
         return t

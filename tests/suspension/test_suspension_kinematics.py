@@ -1,0 +1,186 @@
+"""Closed-form double wishbone: design pose, constraints, range, shapes and bad travel."""
+
+import numpy as np
+import pytest
+
+from quatspline.metrics import rotation_angle
+from quatspline.suspension import HARDPOINTS, DoubleWishbone, Pose
+
+# rigid links and rigid-upright distances that the model must preserve
+LINKS = [
+    ("lower_ball_joint", "lower_arm_front"),
+    ("lower_ball_joint", "lower_arm_rear"),
+    ("upper_ball_joint", "upper_arm_front"),
+    ("upper_ball_joint", "upper_arm_rear"),
+    ("tie_rod_outer", "tie_rod_inner"),
+    ("lower_ball_joint", "upper_ball_joint"),
+    ("lower_ball_joint", "tie_rod_outer"),
+    ("upper_ball_joint", "tie_rod_outer"),
+    ("wheel_center", "lower_ball_joint"),
+    ("wheel_center", "upper_ball_joint"),
+    ("wheel_center", "tie_rod_outer"),
+]
+TRAVEL = np.linspace(-80.0, 80.0, 321)
+
+
+def test_design_pose_reproduced_at_zero_travel(model):
+    p = model.pose(0.0)
+    # R(0) = F(0) F(0)^T in extended precision, rounded: identity to the last bit
+    assert rotation_angle(p.rotation.as_quat()) <= 1e-16
+    for k in HARDPOINTS:
+        # chain at theta = 0 in extended precision: design points to <= 1 ulp of ~1 m
+        np.testing.assert_allclose(p.points[k], model.geometry[k], rtol=0, atol=2.3e-13)
+    assert p.lower_arm_angle == 0.0
+
+
+def test_constraint_residuals_below_1e_9_mm(model, geometries):
+    g = model.geometry
+    p = model.pose(TRAVEL)
+    worst = 0.0
+    for a, b in LINKS:
+        d = np.linalg.norm(p.points[a] - p.points[b], axis=1)
+        worst = max(worst, np.abs(d - np.linalg.norm(g[a] - g[b])).max())
+    # the issue's bound; measured ~2e-13 mm (float64 rounding of ~1 m coordinates)
+    assert worst <= 1e-9
+    # the points the upright carries are rotated rigidly with p.rotation
+    rel = p.rotation.apply(g["upper_ball_joint"] - g["lower_ball_joint"])
+    np.testing.assert_allclose(
+        rel, p.points["upper_ball_joint"] - p.points["lower_ball_joint"], rtol=0, atol=1e-9
+    )
+
+
+def test_all_geometries_assemble_over_80mm(model):
+    lo, hi = model.travel_limits()
+    assert lo < -80.0 and hi > 80.0
+    p = model.pose(TRAVEL)
+    # travel is the wheel-centre z displacement: exact to the rounding of ~1 m coordinates
+    np.testing.assert_allclose(
+        p.wheel_center[:, 2] - model.geometry["wheel_center"][2], TRAVEL, rtol=0, atol=2.3e-13
+    )
+    assert np.all(np.diff(p.lower_arm_angle) * np.sign(p.lower_arm_angle[-1]) > 0)
+
+
+def test_travel_limits_are_the_edge_of_assembly(model):
+    lo, hi = model.travel_limits()
+    tm = model._map
+    inside = np.array(tm.theta_limits, dtype=np.longdouble)
+    outward = np.sign(inside)
+    # regular just inside, irregular just beyond (1e-9 rad either side)
+    assert np.all(tm.regularity(inside - 1e-9 * outward) > 0)
+    assert np.all(tm.regularity(inside + 1e-9 * outward) <= 0)
+    p = model.pose(np.array([lo, hi]))  # the ends themselves are reachable
+    # at a reach limit travel ~ sqrt(angle - limit): 1 ulp of angle is ~1e-8 mm of travel
+    np.testing.assert_allclose(
+        p.wheel_center[:, 2] - model.geometry["wheel_center"][2], [lo, hi], rtol=0, atol=1e-6
+    )
+
+
+def test_vectorised_matches_scalar_and_shapes(hmmwv):
+    t = np.array([-61.0, 3.5, 77.25])
+    pv = hmmwv.pose(t)
+    assert isinstance(pv, Pose) and len(pv.rotation) == 3 and pv.wheel_center.shape == (3, 3)
+    assert all(v.shape == (3, 3) for v in pv.points.values())
+    for i, ti in enumerate(t):
+        ps = hmmwv.pose(ti)
+        assert ps.rotation.single and ps.wheel_center.shape == (3,)
+        # same arithmetic on one element: identical to the bit
+        np.testing.assert_array_equal(ps.wheel_center, pv.wheel_center[i])
+        assert rotation_angle((ps.rotation.inv() * pv.rotation[i]).as_quat()) == 0.0
+    assert hmmwv.angular_velocity(t).shape == (3, 3)
+    assert hmmwv.angular_velocity(1.0).shape == (3,)
+    assert hmmwv.camber_deg(t).shape == (3,) and np.ndim(hmmwv.toe_deg(1.0)) == 0
+    assert hmmwv.pose([]).wheel_center.shape == (0, 3)
+
+
+def test_out_of_range_and_non_finite_travel(hmmwv):
+    lo, hi = hmmwv.travel_limits()
+    with pytest.raises(ValueError, match=r"travel 600\.0 mm is outside the reachable range \[-184"):
+        hmmwv.pose(600.0)
+    with pytest.raises(ValueError, match=r"outside the reachable range .* 'hmmwv_front'"):
+        hmmwv.angular_velocity([0.0, np.nextafter(lo, -np.inf)])
+    with pytest.raises(ValueError, match=r"travel must be finite, got nan at index 1"):
+        hmmwv.pose([0.0, np.nan])
+    with pytest.raises(ValueError, match=r"travel must be finite, got inf"):
+        hmmwv.camber_deg(np.inf)
+    with pytest.raises(ValueError, match=r"scalar or 1-D"):
+        hmmwv.pose(np.zeros((2, 2)))
+    with pytest.raises(ValueError, match=r"frame must be 'body' or 'space', got 'world'"):
+        hmmwv.angular_velocity(0.0, frame="world")
+
+
+def test_travel_root_find_full_precision(hmmwv):
+    # re-evaluating travel from the solved angle returns the query to ~1 ulp of 1 m
+    t = np.linspace(-80, 80, 1001)
+    th = hmmwv._map.theta(t)
+    back = hmmwv._chain.evaluate(th, order=0).travel
+    assert np.max(np.abs(back - t)) <= 1e-15
+
+
+def _geom_with(g, **points):
+    from quatspline.suspension import Geometry
+
+    pts = {k: np.array(v) for k, v in g.hardpoints.items()}
+    pts.update({k: np.asarray(v, dtype=float) for k, v in points.items()})
+    return Geometry(name="broken", source="test", units_published="mm", hardpoints=pts)
+
+
+def test_degenerate_geometries_raise(hmmwv):
+    g = hmmwv.geometry
+    cases = [
+        ({"lower_arm_rear": g["lower_arm_front"]}, r"lower_arm_front and lower_arm_rear coincide"),
+        ({"upper_arm_rear": g["upper_arm_front"]}, r"upper_arm_front and upper_arm_rear coincide"),
+        ({"upper_ball_joint": g["lower_ball_joint"]}, r"lower_ball_joint and upper_ball_joint"),
+        (
+            {"lower_ball_joint": 0.5 * (g["lower_arm_front"] + g["lower_arm_rear"])},
+            r"lower_ball_joint lies on the lower-arm pivot axis",
+        ),
+        (
+            {"upper_ball_joint": 2.0 * g["upper_arm_front"] - g["upper_arm_rear"]},
+            r"upper_ball_joint lies on the upper-arm pivot axis",
+        ),
+        (
+            {"tie_rod_outer": 0.5 * (g["lower_ball_joint"] + g["upper_ball_joint"])},
+            r"lower_ball_joint, upper_ball_joint and tie_rod_outer are collinear",
+        ),
+    ]
+    for pts, match in cases:
+        with pytest.raises(ValueError, match=match):
+            DoubleWishbone(_geom_with(g, **pts))
+
+
+def test_ball_joints_too_far_apart_to_assemble(hmmwv):
+    # put the upper ball joint on the upper-arm circle as far from the lower ball joint
+    # as the arm reaches: spheres tangent, the mechanism cannot move
+    g = hmmwv.geometry
+    f, r = g["upper_arm_front"], g["upper_arm_rear"]
+    u = (f - r) / np.linalg.norm(f - r)
+    centre = f + np.dot(g["upper_ball_joint"] - f, u) * u
+    radius = np.linalg.norm(g["upper_ball_joint"] - centre)
+    lp = g["lower_ball_joint"] - np.dot(g["lower_ball_joint"] - centre, u) * u
+    far = centre + radius * (centre - lp) / np.linalg.norm(centre - lp)
+    with pytest.raises(ValueError, match=r"cannot assemble, the upper ball joint is at the reach"):
+        DoubleWishbone(_geom_with(g, upper_ball_joint=far))
+    # and the same for the tie rod: outer point in the plane of its three sphere centres
+    lbj, ubj, tri = g["lower_ball_joint"], g["upper_ball_joint"], g["tie_rod_inner"]
+    n = np.cross(ubj - lbj, tri - lbj)
+    n /= np.linalg.norm(n)
+    tro = g["tie_rod_outer"] - np.dot(g["tie_rod_outer"] - lbj, n) * n
+    with pytest.raises(ValueError, match=r"cannot assemble, the tie-rod outer point"):
+        DoubleWishbone(_geom_with(g, tie_rod_outer=tro))
+
+
+def test_branch_is_the_design_assembly_mode(hmmwv):
+    # the mirror solutions lie 2|h| away from the design points; the chain stays near them
+    c, g = hmmwv._chain, hmmwv.geometry
+    for point, centres in [("upper_ball_joint", c._U_CENTRES), ("tie_rod_outer", c._T_CENTRES)]:
+        c1, c2, c3 = (g[k] for k in centres)
+        n = np.cross(c2 - c1, c3 - c1)
+        h = np.dot(g[point] - c1, n) / np.linalg.norm(n)
+        assert 2 * abs(h) > 100.0  # mm: the other branch is a different assembly
+        p = hmmwv.pose(np.array([-0.5, 0.5]))
+        assert np.all(np.linalg.norm(p.points[point] - g[point], axis=1) < 1.0)
+    # continuity over the range: 0.5 mm travel steps move the points < 1.5 x 0.5 mm (their
+    # speed is ~1 mm/mm); a switch to the mirror branch would jump > 100 mm
+    p = hmmwv.pose(TRAVEL)
+    for k in ("upper_ball_joint", "tie_rod_outer"):
+        assert np.max(np.linalg.norm(np.diff(p.points[k], axis=0), axis=1)) < 1.5 * 0.5
