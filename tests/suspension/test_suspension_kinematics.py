@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from quatspline.metrics import rotation_angle
 from quatspline.suspension import HARDPOINTS, DoubleWishbone, Pose
@@ -184,3 +186,19 @@ def test_branch_is_the_design_assembly_mode(hmmwv):
     p = hmmwv.pose(TRAVEL)
     for k in ("upper_ball_joint", "tie_rod_outer"):
         assert np.max(np.linalg.norm(np.diff(p.points[k], axis=0), axis=1)) < 1.5 * 0.5
+
+
+@settings(max_examples=60, deadline=None)
+@given(u=st.floats(0.0, 1.0))
+def test_whole_reachable_range_property(models, u):
+    # anywhere at least 1 mm inside the limits: travel reproduced and links rigid
+    for m in models.values():
+        lo, hi = m.travel_limits()
+        t = (lo + 1.0) + u * (hi - lo - 2.0)
+        p = m.pose(np.array([t]))
+        g = m.geometry
+        # ~1 ulp of ~1 m coordinates, x10 margin for the faster-moving far range
+        assert abs(p.wheel_center[0, 2] - g["wheel_center"][2] - t) <= 2.3e-12
+        for a, b in LINKS:
+            d = np.linalg.norm(p.points[a][0] - p.points[b][0])
+            assert abs(d - np.linalg.norm(g[a] - g[b])) <= 1e-9  # the bound

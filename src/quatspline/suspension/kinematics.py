@@ -132,6 +132,9 @@ class DoubleWishbone:
         assembles and travel is strictly monotone in the lower-arm angle; an
         end is a reach limit (tangent spheres) or a dead centre
         (``d travel / d angle = 0``). Rates may be unbounded exactly at an end.
+        Purely geometric: bump stops, spring/damper length and part
+        interference are not modelled, so the range is wider than a real
+        vehicle's.
         """
         return self._map.travel_limits
 
@@ -229,13 +232,15 @@ class DoubleWishbone:
 
         ``frame="body"``: ``w_b`` with ``dR/ds = R [w_b]x``; ``"space"``: ``R w_b``.
         """
+        body = _check_frame(frame) == "body"
         st = self.state(travel)
-        return st.omega_body if _check_frame(frame) == "body" else st.omega_space
+        return st.omega_body if body else st.omega_space
 
     def angular_acceleration(self, travel, frame: str = "body") -> np.ndarray:
         """Exact derivative of the angular velocity vector in ``frame``, rad/mm^2."""
+        body = _check_frame(frame) == "body"
         st = self.state(travel)
-        return st.alpha_body if _check_frame(frame) == "body" else st.alpha_space
+        return st.alpha_body if body else st.alpha_space
 
     def wheel_center_velocity(self, travel) -> np.ndarray:
         """Exact d(wheel centre)/d(travel), dimensionless, vehicle frame (z component 1)."""
