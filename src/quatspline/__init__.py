@@ -9,7 +9,15 @@ Conventions used throughout the package:
 * angles between rotations use ``2 * atan2(|v|, |w|)`` of the relative quaternion.
 """
 
+from quatspline.errors import ConvergenceError
 from quatspline.metrics import angle_between, rotation_angle, successive_angles
+from quatspline.spline import QuaternionBSpline
 
-__all__ = ["angle_between", "rotation_angle", "successive_angles"]
+__all__ = [
+    "ConvergenceError",
+    "QuaternionBSpline",
+    "angle_between",
+    "rotation_angle",
+    "successive_angles",
+]
 __version__ = "0.1.0"

@@ -1,0 +1,170 @@
+r"""Fast evaluation of rotations and body-frame angular velocity.
+
+The same curve as :mod:`quatspline._kernel` (which stays the differentiable
+reference, checked against this module in the tests), arranged for speed:
+
+* per segment, a table of everything a query needs: the segment start and
+  inverse length, the half-angle polynomials
+  :math:`\varphi_m(u) = \tfrac{1}{2} |\Omega_m| \tilde B_{i-1+m}(u)`,
+  the control quaternion :math:`q_{i-1}`, the unit link axes
+  :math:`n_m = \Omega_m / |\Omega_m|`, and :math:`n_1 \cdot n_2`,
+  :math:`n_1 \times n_2`; one gather per block of queries fetches it;
+* columns as separate 1-D arrays (no stacking), products of quaternions about
+  fixed axes expanded by hand, and work in blocks that stay in cache;
+* segment lookup through a uniform grid of bins over the knots, with a
+  vectorised correction step, instead of a binary search.
+
+Quaternions are scalar-last. Body frame: :math:`\dot R = R[\omega]_\times`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["SegmentTable"]
+
+_BLOCK = 4096  # measured best on a 2-core x86_64 box (cache-resident temporaries)
+_MAX_BINS = 1 << 20
+
+
+class SegmentTable:
+    """Per-segment constants of a fitted curve, and its fast evaluation.
+
+    Parameters
+    ----------
+    times : ndarray (n,)
+        Data times (the interior knots).
+    coeffs : ndarray (n - 1, 3, 4)
+        Cumulative basis coefficients in u per segment.
+    q_prev : ndarray (n - 1, 4)
+        Control quaternion ``q_{i-1}`` of each segment, scalar-last.
+    links : ndarray (n - 1, 3, 3)
+        Link rotation vectors ``Omega_i, Omega_{i+1}, Omega_{i+2}`` per segment.
+    """
+
+    def __init__(self, times, coeffs, q_prev, links):
+        h = np.diff(times)
+        theta = np.sqrt(np.sum(links**2, axis=-1))  # (nseg, 3)
+        safe = np.where(theta > 0, theta, 1.0)
+        axes = np.where(theta[..., None] > 0, links / safe[..., None], [1.0, 0.0, 0.0])
+        half = 0.5 * theta[..., None] * coeffs  # (nseg, 3, 4)
+        n1, n2 = axes[:, 0], axes[:, 1]
+        cols = [
+            times[:-1, None],
+            (1.0 / h)[:, None],
+            half.reshape(-1, 12),
+            q_prev,
+            axes.reshape(-1, 9),
+            np.sum(n1 * n2, axis=-1)[:, None],
+            np.cross(n1, n2),
+        ]
+        self._table = np.ascontiguousarray(np.concatenate(cols, axis=1))
+        self._times = times
+        self._setup_bins(times)
+
+    def _setup_bins(self, times):
+        # Bins narrower than half the smallest spacing hold at most one interior
+        # knot. floor((t - T_0) * scale) is monotonic in t, so comparing bins
+        # first and values only within a bin reproduces searchsorted exactly.
+        span = times[-1] - times[0]
+        nbins = int(np.ceil(2.0 * span / np.min(np.diff(times)))) + 1
+        self._bin_scale = None
+        if nbins > _MAX_BINS:
+            return  # extreme spacing ratios: binary search instead
+        scale = nbins / span
+        kb = self._bin_of(times[1:-1], scale, nbins)
+        if kb.size and np.max(np.bincount(kb)) > 1:
+            return
+        self._bin_scale, self._nbins = scale, nbins
+        self._bin_seg = np.searchsorted(kb, np.arange(nbins), side="left")
+        self._bin_knot = np.full(nbins, np.inf)
+        self._bin_knot[kb] = times[1:-1]
+
+    def _bin_of(self, t, scale, nbins):
+        b = ((t - self._times[0]) * scale).astype(np.intp)
+        return np.clip(b, 0, nbins - 1, out=b)
+
+    def segments(self, t):
+        """Segment index of each query time.
+
+        Equals ``searchsorted(times, t, "right") - 1`` clipped to the end segments.
+        """
+        if self._bin_scale is None:
+            seg = np.searchsorted(self._times, t, side="right") - 1
+            return np.clip(seg, 0, self._times.size - 2, out=seg)
+        b = self._bin_of(t, self._bin_scale, self._nbins)
+        return self._bin_seg[b] + (t >= self._bin_knot[b])
+
+    def evaluate(self, t, order, out):
+        """Write quaternions (order 0, (N, 4)) or body rates (order 1, (N, 3)) into ``out``."""
+        for lo in range(0, t.size, _BLOCK):
+            tb = t[lo : lo + _BLOCK]
+            g = self._table[self.segments(tb)]
+            u = (tb - g[:, 0]) * g[:, 1]
+            phi = [
+                g[:, 2 + 4 * m]
+                + u * (g[:, 3 + 4 * m] + u * (g[:, 4 + 4 * m] + u * g[:, 5 + 4 * m]))
+                for m in range(3)
+            ]
+            if order == 0:
+                _rotation(g, phi, out[lo : lo + _BLOCK])
+            else:
+                dphi = [
+                    (g[:, 3 + 4 * m] + u * (2.0 * g[:, 4 + 4 * m] + u * (3.0 * g[:, 5 + 4 * m])))
+                    * g[:, 1]
+                    for m in range(3)
+                ]
+                _body_rate(g, phi, dphi, out[lo : lo + _BLOCK])
+
+
+def _rotation(g, phi, out):
+    s1, c1 = np.sin(phi[0]), np.cos(phi[0])
+    s2, c2 = np.sin(phi[1]), np.cos(phi[1])
+    s3, c3 = np.sin(phi[2]), np.cos(phi[2])
+    n1x, n1y, n1z, n2x, n2y, n2z, n3x, n3y, n3z = (g[:, k] for k in range(18, 27))
+    d12, m12x, m12y, m12z = (g[:, k] for k in range(27, 31))
+    # e1 e2 with pure axes: w = c1 c2 - s1 s2 n1.n2, v = c2 s1 n1 + c1 s2 n2 + s1 s2 n1 x n2.
+    ss, cs, sc = s1 * s2, c1 * s2, s1 * c2
+    w = c1 * c2 - ss * d12
+    vx = sc * n1x + cs * n2x + ss * m12x
+    vy = sc * n1y + cs * n2y + ss * m12y
+    vz = sc * n1z + cs * n2z + ss * m12z
+    # (v, w) e3: w' = w c3 - s3 v.n3, v' = c3 v + s3 (w n3 + v x n3).
+    w, vx, vy, vz = (
+        w * c3 - s3 * (vx * n3x + vy * n3y + vz * n3z),
+        c3 * vx + s3 * (w * n3x + vy * n3z - vz * n3y),
+        c3 * vy + s3 * (w * n3y + vz * n3x - vx * n3z),
+        c3 * vz + s3 * (w * n3z + vx * n3y - vy * n3x),
+    )
+    px, py, pz, pw = g[:, 14], g[:, 15], g[:, 16], g[:, 17]
+    out[:, 0] = pw * vx + px * w + py * vz - pz * vy
+    out[:, 1] = pw * vy - px * vz + py * w + pz * vx
+    out[:, 2] = pw * vz + px * vy - py * vx + pz * w
+    out[:, 3] = pw * w - px * vx - py * vy - pz * vz
+
+
+def _rotate_back(s, c, nx, ny, nz, vx, vy, vz):
+    """Rotate v by the inverse of (s n, c), i.e. by angle -2 phi about n."""
+    # t = 2 (u x v) with u = -s n; v' = v + c t + u x t.
+    k = -2.0 * s
+    tx, ty, tz = k * (ny * vz - nz * vy), k * (nz * vx - nx * vz), k * (nx * vy - ny * vx)
+    return (
+        vx + c * tx - s * (ny * tz - nz * ty),
+        vy + c * ty - s * (nz * tx - nx * tz),
+        vz + c * tz - s * (nx * ty - ny * tx),
+    )
+
+
+def _body_rate(g, phi, dphi, out):
+    # omega = A3^T (A2^T d1 + d2) + d3, d_m = 2 phi_m' n_m.
+    n1x, n1y, n1z, n2x, n2y, n2z, n3x, n3y, n3z = (g[:, k] for k in range(18, 27))
+    k1, k2, k3 = 2.0 * dphi[0], 2.0 * dphi[1], 2.0 * dphi[2]
+    wx, wy, wz = _rotate_back(
+        np.sin(phi[1]), np.cos(phi[1]), n2x, n2y, n2z, k1 * n1x, k1 * n1y, k1 * n1z
+    )
+    wx, wy, wz = _rotate_back(
+        np.sin(phi[2]), np.cos(phi[2]), n3x, n3y, n3z, wx + k2 * n2x, wy + k2 * n2y, wz + k2 * n2z
+    )
+    out[:, 0] = wx + k3 * n3x
+    out[:, 1] = wy + k3 * n3y
+    out[:, 2] = wz + k3 * n3z

@@ -1,0 +1,288 @@
+r"""Solvers for the control points of the interpolating quaternion B-spline.
+
+Unknowns are the ``n + 2`` control quaternions ``q_{-1}, ..., q_n``
+(scalar-last, array positions ``0 .. n + 1``). Equations: the interpolation
+conditions (paper eq. 11)
+
+.. math:: r_i = \log\big(Q_i^{-1}\, q_{i-1} (q_{i-1}^{-1} q_i)^{a_i}
+          (q_i^{-1} q_{i+1})^{b_i}\big) = 0, \qquad i = 0..n-1,
+
+with ``a_i = B~_i(T_i)``, ``b_i = B~_{i+1}(T_i)``, and one end condition at each
+end (:mod:`quatspline.boundary`).
+
+* :func:`fixed_point`: the paper's iterative refinement, eq. (14), sweeping
+  ``i = 0..n-1`` in order (Gauss-Seidel) from ``q_i = Q_i``.
+* :func:`newton`: Newton's method on the Lie algebra, ``q_c <- q_c exp(x_c)``.
+  The Jacobian is block banded (block rows of the interpolation conditions
+  touch three neighbouring control points); its interpolation rows are
+  analytic (right Jacobians of SO(3)), its end rows come from the complex step
+  on a window of control points, so it is exact to rounding and convergence is
+  quadratic. Each step is one banded solve, O(n).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg.lapack import dgbsv
+
+from quatspline import _quat
+from quatspline._so3poly import LinkFunctions
+from quatspline.boundary import EndCondition
+from quatspline.errors import ConvergenceError
+
+__all__ = ["SolveResult", "fixed_point", "newton", "interpolation_residual", "link_vectors"]
+
+# A link (relative rotation between neighbouring control points) this close to
+# pi rad has an ill-defined shortest arc: the curve would jump.
+MAX_LINK_ANGLE = np.pi - 1e-6
+_COMPLEX_STEP = 1e-30
+_STALL_WINDOW = 100  # fixed-point sweeps without 10% progress before giving up
+
+
+@dataclass
+class SolveResult:
+    """Control points and diagnostics of a solve."""
+
+    controls: np.ndarray
+    iterations: int
+    history: list = field(default_factory=list)
+    converged: bool = True
+
+
+def link_vectors(controls: np.ndarray) -> np.ndarray:
+    """Rotation vectors ``Omega_c = log(q_{c-1}^-1 q_c)``, c = 0..n, shape (n + 1, 3)."""
+    return _quat.log(_quat.mul(_quat.conj(controls[..., :-1, :]), controls[..., 1:, :]))
+
+
+def _check_links(links, iterations, history):
+    angle = np.sqrt(_quat.dot3(links, links))
+    worst = float(np.max(angle)) if angle.size else 0.0
+    if not np.isfinite(worst) or worst > MAX_LINK_ANGLE:
+        raise ConvergenceError(
+            f"diverged: a step between neighbouring control points reached {worst:.6g} rad "
+            "(the shortest arc is undefined near pi); the data are too coarse for this curve",
+            iterations=iterations,
+            residual=history[-1] if history else None,
+            history=history,
+        )
+
+
+def interpolation_residual(controls, data, a, b):
+    """Residuals ``r_i`` (n, 3) in rad of the interpolation conditions."""
+    links = link_vectors(controls)
+    p = _quat.mul(
+        _quat.mul(controls[:-2], _quat.exp(links[:-1], a)),
+        _quat.exp(links[1:], b),
+    )
+    return _quat.log(_quat.mul(_quat.conj(data), p))
+
+
+def _max_angle(residual):
+    return float(np.max(np.sqrt(np.sum(residual**2, axis=-1))))
+
+
+def fixed_point(data, a, b, start, end, tol, max_iter):
+    """Paper eq. (14) with the paper's end conditions (17) and (19).
+
+    ``q_i* = q_{i-1} (q_{i-1}^-1 Q_i (q_i^-1 q_{i+1})^{-b_i})^{1/a_i}``, swept in
+    order ``i = 0..n-1`` and reusing the updated ``q_{i-1}``. ``start`` and
+    ``end`` are the fixed end controls ``q_{-1}`` and ``q_n``. Iterations count
+    sweeps; the history holds the max residual angle after each sweep
+    (index 0: the initial guess ``q_i = Q_i``).
+    """
+    n = data.shape[0]
+    q = np.concatenate([start[None], data, end[None]])
+    history = [_max_angle(interpolation_residual(q, data, a, b))]
+    inv_a = 1.0 / a
+    for sweep in range(1, max_iter + 1):
+        if history[-1] <= tol:
+            return SolveResult(q, sweep - 1, history)
+        for i in range(n):
+            c = i + 1  # array position of q_i
+            step_next = _quat.log(_quat.mul(_quat.conj(q[c]), q[c + 1]))
+            x = _quat.mul(_quat.mul(_quat.conj(q[c - 1]), data[i]), _quat.exp(step_next, -b[i]))
+            q[c] = _quat.mul(q[c - 1], _quat.exp(_quat.log(x), inv_a[i]))
+        links = link_vectors(q)
+        res = _max_angle(interpolation_residual(q, data, a, b))
+        history.append(res)
+        _check_links(links, sweep, history)
+        if sweep > _STALL_WINDOW and min(history[-_STALL_WINDOW:]) > 0.9 * min(
+            history[:-_STALL_WINDOW]
+        ):
+            raise ConvergenceError(
+                f"fixed-point iteration (eq. 14) stalled: no 10% progress in {_STALL_WINDOW} "
+                f"sweeps, residual {res:.3g} rad after {sweep} sweeps",
+                iterations=sweep,
+                residual=res,
+                history=history,
+            )
+        if not np.isfinite(res) or res > 1e3 * max(history[0], 1e-300) and res > 1e-3:
+            raise ConvergenceError(
+                f"fixed-point iteration (eq. 14) diverged: residual {res:.3g} rad "
+                f"after {sweep} sweeps (initial {history[0]:.3g} rad)",
+                iterations=sweep,
+                residual=res,
+                history=history,
+            )
+    if history[-1] <= tol:
+        return SolveResult(q, max_iter, history)
+    raise ConvergenceError(
+        f"fixed-point iteration (eq. 14) did not reach tol={tol:g} rad in {max_iter} sweeps; "
+        f"residual {history[-1]:.3g} rad",
+        iterations=max_iter,
+        residual=history[-1],
+        history=history,
+    )
+
+
+def _interpolation_blocks(controls, data, a, b, residual):
+    """Jacobian blocks (3, n, 3, 3) of the interpolation rows.
+
+    Block ``[j, i]`` is ``d r_i / d x_{i-1+j}`` for the right perturbation
+    ``q_c <- q_c exp(x_c)``. With ``D_c = q_{c-1}^-1 q_c = exp(Omega_c)``,
+    ``A = exp(a_i Omega_i)``, ``B = exp(b_i Omega_{i+1})`` the SO(3) chain rule
+    gives ``d Omega_c = J_r^-1(Omega_c) (x_c - R(D_c)^T x_{c-1})``,
+    ``exp(s (Omega + d)) = exp(s Omega) exp(s J_r(s Omega) d)`` and
+
+    ``d r_i = J_r^-1(r_i) [R(B)^T (R(A)^T - G_1 R(D_i)^T) x_{i-1}
+    + (R(B)^T G_1 - G_2 R(D_{i+1})^T) x_i + G_2 x_{i+1}]``,
+
+    ``G_1 = a_i J_r(a_i Omega_i) J_r^-1(Omega_i)``, ``G_2`` likewise with ``b_i``,
+    ``Omega_{i+1}``. Every factor but two is a function of a single link, so it
+    is formed as a polynomial in that link's cross-product matrix
+    (:mod:`quatspline._so3poly`); ``J_r^-1(r_i)`` multiplies all three blocks.
+    The Jacobian is exact, so the Newton direction is a descent direction of
+    the residual norm even far from the solution (needed by the line search).
+    """
+    links = link_vectors(controls)
+    f1 = LinkFunctions(links[:-1])  # Omega_i of row i
+    f2 = LinkFunctions(links[1:])  # Omega_{i+1} of row i
+    a1, b1, _ = f1.coefficients(1.0)
+    a2, b2, _ = f2.coefficients(1.0)
+    aa, ba, ca = f1.coefficients(a)
+    ab_, bb, cb = f2.coefficients(b)
+    one = np.ones_like(a)
+    g1 = f1.mul((a, -ba, ca), f1.jr_inv(a1, b1))  # a J_r(a L1) J_r^-1(L1)
+    g2 = f2.mul((b, -bb, cb), f2.jr_inv(a2, b2))
+    p1 = f1.mul(g1, (one, -a1, b1))  # G1 R(D_i)^T
+    p1 = (one - p1[0], -aa - p1[1], ba - p1[2])  # R(A)^T - G1 R(D_i)^T
+    h2 = f2.mul(g2, (one, -a2, b2))  # G2 R(D_{i+1})^T
+    rb_t = f2.matrix((one, -ab_, bb))
+    fr = LinkFunctions(residual)
+    jr_inv = fr.matrix(fr.jr_inv(*fr.coefficients(1.0)[:2]))
+    blocks = np.empty((3, data.shape[0], 3, 3))
+    blocks[0] = jr_inv @ (rb_t @ f1.matrix(p1))
+    blocks[1] = jr_inv @ (rb_t @ f1.matrix(g1) - f2.matrix(h2))
+    blocks[2] = jr_inv @ f2.matrix(g2)
+    return blocks
+
+
+def _end_rows(cond: EndCondition, window):
+    """Residual (3,) and Jacobian (3, len(depends), 3) of an end condition (complex step).
+
+    Only the window positions ``cond.depends`` are perturbed: the others enter
+    with basis weights whose value and first two derivatives vanish there.
+    """
+    w, deps = cond.width, cond.depends
+    res = cond.residual(window[None])[0]
+    pert = np.zeros((deps.size, 3, w, 3))
+    pert[np.arange(deps.size), :, deps, :] = np.eye(3)[None] * _COMPLEX_STEP
+    shape = (deps.size, 3, w, 4)
+    stepped = _quat.mul(np.broadcast_to(window.astype(complex), shape), _quat.exp(1j * pert))
+    jac = np.imag(cond.residual(stepped)) / _COMPLEX_STEP  # (deps, 3 dirs, 3 comps)
+    return np.real(res), np.transpose(jac, (2, 0, 1))
+
+
+def _residual_vector(controls, data, a, b, start, end):
+    r = interpolation_residual(controls, data, a, b)
+    rs = start.residual(controls[None, : start.width])[0]
+    re = end.residual(controls[None, -end.width :])[0]
+    return np.concatenate([rs, r.ravel(), re])
+
+
+def _banded_system(controls, data, a, b, start, end, residual):
+    """Jacobian at ``controls`` in LAPACK ``gbsv`` band storage, and its bandwidth.
+
+    Block row 0 is the start condition, rows 1..n the interpolation conditions,
+    row n + 1 the end condition; block column c + 1 is control point ``q_c``.
+    Entry ``(r, c)`` is stored at ``ab[2 * band + r - c, c]``. ``residual``
+    holds the interpolation residuals ``r_i`` (n, 3) at ``controls``.
+    """
+    n = data.shape[0]
+    m = n + 2
+    blocks = _interpolation_blocks(controls, data, a, b, residual)
+    _, js = _end_rows(start, controls[: start.width])
+    _, je = _end_rows(end, controls[-end.width :])
+    start_cols = start.depends
+    end_cols = m - end.width + end.depends
+    band = 3 * max(1, int(start_cols.max()), int(m - 1 - end_cols.min())) + 2
+    ab = np.zeros((3 * band + 1, 3 * m))
+    # Interpolation row i+1, column i+j: entry (k, l) lies on one diagonal for all i.
+    for j in range(3):
+        for k in range(3):
+            for c in range(3):
+                col = 3 * j + c
+                ab[2 * band + 3 * (1 - j) + k - c, col : col + 3 * n : 3] = blocks[j, :, k, c]
+    for rows, cols, jac in ((0, start_cols, js), (m - 1, end_cols, je)):
+        r = 3 * rows + np.arange(3)[:, None, None]
+        c = 3 * cols[None, :, None] + np.arange(3)[None, None, :]
+        ab[2 * band + r - c, np.broadcast_to(c, jac.shape)] = jac
+    return ab, band
+
+
+def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, max_iter):
+    """Newton's method on the Lie algebra with a banded solve per step.
+
+    ``controls`` (n + 2, 4) is the initial guess (modified copy returned). The
+    history holds the max absolute residual (rad) over all equations after each
+    step, index 0 being the initial guess. A step that does not decrease the
+    residual norm is halved (up to 30 times) before giving up.
+    """
+    q = np.array(controls, dtype=float)
+    f = _residual_vector(q, data, a, b, start, end)
+    history = [float(np.max(np.abs(f)))]
+    for it in range(1, max_iter + 1):
+        if history[-1] <= tol:
+            return SolveResult(q, it - 1, history)
+        ab, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
+        _, _, dx, info = dgbsv(band, band, ab, -f, overwrite_ab=True)
+        if info != 0 or not np.all(np.isfinite(dx)):
+            raise ConvergenceError(
+                f"Newton step failed: singular Jacobian (LAPACK gbsv info={info})",
+                iterations=it - 1,
+                residual=history[-1],
+                history=history,
+            )
+        dx = dx.reshape(-1, 3)
+        norm0 = float(np.linalg.norm(f))
+        step = 1.0
+        for _ in range(30):
+            trial = _quat.mul(q, _quat.exp(dx, step))
+            links = link_vectors(trial)
+            if np.all(np.isfinite(links)) and np.max(_quat.dot3(links, links)) < MAX_LINK_ANGLE**2:
+                f_trial = _residual_vector(trial, data, a, b, start, end)
+                if np.linalg.norm(f_trial) < norm0:
+                    break
+            step *= 0.5
+        else:
+            worst = float(np.sqrt(np.max(_quat.dot3(*(2 * [link_vectors(q)])))))
+            raise ConvergenceError(
+                f"Newton stagnated at residual {history[-1]:.3g} rad after {it - 1} steps "
+                f"(tol={tol:g}): no step along the Newton direction decreases it; largest "
+                f"step between control points {worst:.4g} rad (pi is the limit)",
+                iterations=it - 1,
+                residual=history[-1],
+                history=history,
+            )
+        q, f = trial, f_trial
+        history.append(float(np.max(np.abs(f))))
+    if history[-1] <= tol:
+        return SolveResult(q, max_iter, history)
+    raise ConvergenceError(
+        f"Newton did not reach tol={tol:g} rad in {max_iter} steps; residual {history[-1]:.3g} rad",
+        iterations=max_iter,
+        residual=history[-1],
+        history=history,
+    )

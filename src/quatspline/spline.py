@@ -1,0 +1,280 @@
+r"""The interpolating non-uniform cubic B-spline quaternion curve.
+
+Kim, Kim and Shin's cumulative B-spline quaternion curve (Houdek et al., eq. 8)
+
+.. math:: Q(t) = q_{-1} \prod_{i=0}^{n} \left(q_{i-1}^{-1} q_i\right)^{\tilde B_i(t)}
+
+on a non-uniform knot vector, with control points solved so that
+:math:`Q(T_i) = Q_i` at the data times and one end condition at each end.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from quatspline import _kernel, _quat, _validate
+from quatspline._fasteval import SegmentTable
+from quatspline.basis import (
+    KNOT_EXTENSIONS,
+    cumulative_basis,
+    extend_knots,
+    interpolation_weights,
+)
+from quatspline.boundary import BOUNDARIES, EndCondition
+from quatspline.metrics import angle_between
+from quatspline.solvers import fixed_point, link_vectors, newton
+
+__all__ = ["QuaternionBSpline", "SOLVERS", "BOUNDARIES"]
+
+SOLVERS = ("fixed-point", "newton")
+_DEFAULT_MAX_ITER = {"fixed-point": 1000, "newton": 50}
+_FRAMES = ("body", "space")
+_CHUNK = 4096  # query points per block of the reference kernel
+
+
+class QuaternionBSpline:
+    r"""Interpolate rotations with a C2 cumulative cubic B-spline on non-uniform knots.
+
+    The curve is Kim-Kim-Shin's cumulative B-spline quaternion curve as used by
+    Houdek, Verlinden and Hajžman for vehicle kinematics:
+
+    .. math:: Q(t) = q_{i-1} \prod_{m=1}^{3} \exp\big(\tilde B_{i-1+m}(t)\,
+              \log(q_{i-2+m}^{-1} q_{i-1+m})\big), \qquad T_i \le t \le T_{i+1},
+
+    with control points :math:`q_{-1}, \dots, q_n` (``n + 2`` of them for ``n``
+    data points) and :math:`\tilde B_j` the cumulative order-4 B-spline of
+    control point ``j`` (support :math:`[T_{j-2}, T_{j+2}]`). The knot vector
+    is the data times, extended by three knots at each end (``knot_extension``).
+    Powers are ``q**s = exp(s log q)`` on the shortest arc, so data given as
+    ``q`` or ``-q`` yield the same curve. For uniform times the interpolation
+    conditions reduce to the paper's eq. (12), weights 5/6 and 1/6.
+
+    Parameters
+    ----------
+    times : array_like, shape (n,)
+        Strictly increasing data times (any unit; travel in mm in this project).
+    rotations : scipy.spatial.transform.Rotation or array_like, shape (n, 4)
+        Data rotations; arrays are scalar-last quaternions (x, y, z, w) and are
+        normalised, like scipy.
+    boundary : {"paper", "natural", "clamped", "not-a-knot"}
+        End conditions. ``"paper"``: eq. (17) and (19),
+        ``q_{-1} = Q_0 (Q_0^-1 Q_1)^-1``, ``q_n = Q_{n-1} (Q_{n-2}^-1 Q_{n-1})``;
+        ``"natural"``: zero angular acceleration at both ends (the condition
+        the paper's eq. 16 aims at); ``"clamped"``: angular velocities
+        ``start_rate``, ``end_rate`` at the ends; ``"not-a-knot"``: angular
+        jerk continuous at ``T_1`` and ``T_{n-2}`` (n >= 4).
+    solver : {"fixed-point", "newton"}
+        ``"fixed-point"``: the paper's eq. (14), Gauss-Seidel sweeps from
+        ``q_i = Q_i`` (``boundary="paper"`` only). ``"newton"``: Newton's method
+        on the Lie algebra with a banded solve per step (all boundaries).
+    start_rate, end_rate : array_like, shape (3,), optional
+        Body-frame angular velocities (rad per unit of t) at ``T_0`` and
+        ``T_{n-1}``, required with ``boundary="clamped"`` and only then.
+    tol : float
+        Convergence tolerance in rad: the solve stops when every equation's
+        residual (interpolation angle, scaled end condition) is below it.
+    max_iter : int, optional
+        Sweeps (fixed-point, default 1000) or steps (Newton, default 50).
+    extrapolate : bool
+        Evaluate beyond ``[T_0, T_{n-1}]`` by continuing the end segments'
+        polynomials. If False (default), such query times raise ValueError.
+    knot_extension : {"repeat", "mirror"}
+        How the three knots beyond each end are placed
+        (:func:`quatspline.basis.extend_knots`); "repeat" repeats the end
+        spacing.
+    raise_on_failure : bool
+        If True (default), a solver that does not converge raises
+        :class:`~quatspline.ConvergenceError`. If False it warns
+        (``RuntimeWarning``), keeps the last iterate and sets
+        ``converged = False``; for studies of failure, never for production.
+
+    Attributes
+    ----------
+    times : ndarray (n,)
+    knots : ndarray (n + 6,)
+        ``T_{-3}, ..., T_{n+2}``.
+    control_points : Rotation, length n + 2
+        ``q_{-1}, ..., q_n``, signs made continuous.
+    iterations : int
+        Fixed-point sweeps or Newton steps taken.
+    residual_history : list of float
+        Max residual (rad) after each iteration, index 0 the initial guess.
+    residual : float
+        Max angle (rad) between the evaluated curve ``s(T_i)`` and ``Q_i``.
+    converged : bool
+
+    Notes
+    -----
+    Angular rates follow scipy's :class:`~scipy.spatial.transform.RotationSpline`:
+    ``s(t, 1)`` is the angular velocity in the **body** frame by default,
+    :math:`\dot R = R [\omega]_\times`; ``frame="space"`` gives
+    :math:`R\omega`. Order 2 is the time derivative of that vector in the same
+    frame (angular acceleration), order 3 the second derivative (jerk).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from scipy.spatial.transform import Rotation
+    >>> from quatspline import QuaternionBSpline
+    >>> t = np.array([0.0, 1.0, 3.0, 4.0])
+    >>> angles = [[0, 0, 0], [10, 0, 5], [30, 10, 0], [45, 5, 5]]
+    >>> r = Rotation.from_euler("xyz", angles, degrees=True)
+    >>> s = QuaternionBSpline(t, r)
+    >>> bool(s.residual < 1e-13)
+    True
+    """
+
+    def __init__(
+        self,
+        times,
+        rotations,
+        boundary: str = "paper",
+        solver: str = "fixed-point",
+        start_rate=None,
+        end_rate=None,
+        tol: float = 1e-14,
+        max_iter: int | None = None,
+        extrapolate: bool = False,
+        knot_extension: str = "repeat",
+        raise_on_failure: bool = True,
+    ):
+        _validate.choice(boundary, BOUNDARIES, "boundary")
+        _validate.choice(solver, SOLVERS, "solver")
+        _validate.choice(knot_extension, KNOT_EXTENSIONS, "knot_extension")
+        min_points = 4 if boundary == "not-a-knot" or knot_extension == "mirror" else 2
+        t = _validate.times_array(times, min_points)
+        data = _validate.quaternions(rotations, t.size)
+        if solver == "fixed-point" and boundary != "paper":
+            raise ValueError(
+                f"solver='fixed-point' (the paper's eq. 14) supports only boundary='paper', "
+                f"not {boundary!r}; use solver='newton' for it"
+            )
+        if boundary == "clamped":
+            if start_rate is None or end_rate is None:
+                raise ValueError("boundary='clamped' needs both start_rate and end_rate")
+            start_rate = _validate.rate(start_rate, "start_rate")
+            end_rate = _validate.rate(end_rate, "end_rate")
+        elif start_rate is not None or end_rate is not None:
+            raise ValueError(
+                f"start_rate and end_rate apply only to boundary='clamped', not {boundary!r}"
+            )
+        self.tol = _validate.positive_float(tol, "tol")
+        self.max_iter = _validate.positive_int(
+            _DEFAULT_MAX_ITER[solver] if max_iter is None else max_iter, "max_iter"
+        )
+        self.boundary, self.solver, self.extrapolate = boundary, solver, bool(extrapolate)
+        self.times = t
+        self.knots = extend_knots(t, knot_extension)
+        self._coeffs = cumulative_basis(self.knots)
+        self._h = np.diff(t)
+        a, b = interpolation_weights(self._coeffs)
+
+        # Paper eq. (17), (19): reflect the first and last data steps.
+        q_start = _quat.mul(
+            data[0], _quat.exp(_quat.log(_quat.mul(_quat.conj(data[0]), data[1])), -1.0)
+        )
+        q_end = _quat.mul(data[-1], _quat.exp(_quat.log(_quat.mul(_quat.conj(data[-2]), data[-1]))))
+        if solver == "fixed-point":
+            result = fixed_point(data, a, b, q_start, q_end, self.tol, self.max_iter)
+        else:
+            target = (
+                {"start": q_start, "end": q_end}
+                if boundary == "paper"
+                else {"start": start_rate, "end": end_rate}
+            )
+            start, end = (
+                EndCondition(boundary, side, self._coeffs, self._h, target[side])
+                for side in ("start", "end")
+            )
+            guess = np.concatenate([q_start[None], data, q_end[None]])
+            result = newton(guess, data, a, b, start, end, self.tol, self.max_iter)
+        self.iterations = result.iterations
+        self.residual_history = result.history
+        self.converged = result.converged
+        self._set_controls(result.controls)
+        self.residual = float(np.max(angle_between(self(t), Rotation.from_quat(data))))
+
+    def _set_controls(self, controls: np.ndarray) -> None:
+        # Continuous signs (q_c . q_{c-1} >= 0) for readable control points.
+        q = np.array(controls, dtype=float)
+        flips = np.cumsum(np.sum(q[1:] * q[:-1], axis=1) < 0) % 2
+        q[1:][flips == 1] *= -1.0
+        q /= np.linalg.norm(q, axis=1, keepdims=True)
+        self._controls = q
+        links = link_vectors(q)
+        seg = np.arange(self._h.size)
+        window = seg[:, None] + np.arange(3)  # links of segment i: i, i+1, i+2
+        self._seg_prev = q[seg]  # q_{i-1} sits at array position i
+        self._seg_links = links[window]
+        self._seg_theta2 = _quat.dot3(self._seg_links, self._seg_links)
+        self._fast = SegmentTable(self.times, self._coeffs, self._seg_prev, self._seg_links)
+
+    @property
+    def control_points(self) -> Rotation:
+        """Control rotations ``q_{-1}, ..., q_n`` (n + 2 of them)."""
+        return Rotation.from_quat(self._controls)
+
+    def __len__(self) -> int:
+        return self.times.size
+
+    def __call__(self, t, order: int = 0, frame: str = "body"):
+        """Evaluate the curve or its angular derivatives.
+
+        Parameters
+        ----------
+        t : float or array_like, shape (N,)
+            Query times, inside ``[T_0, T_{n-1}]`` unless ``extrapolate``.
+        order : {0, 1, 2, 3}
+            0: rotations; 1: angular velocity (rad per unit t); 2: angular
+            acceleration; 3: angular jerk.
+        frame : {"body", "space"}
+            Frame of the angular derivatives (ignored for ``order=0``); body,
+            as scipy's RotationSpline, by default.
+
+        Returns
+        -------
+        Rotation or ndarray
+            A Rotation (single for scalar ``t``) for ``order=0``, else an
+            array of shape (N, 3) or (3,).
+        """
+        if isinstance(order, bool) or order not in (0, 1, 2, 3):
+            raise ValueError(f"order must be 0, 1, 2 or 3, got {order!r}")
+        _validate.choice(frame, _FRAMES, "frame")
+        tq = _validate.query_times(t, self.times[0], self.times[-1], self.extrapolate)
+        scalar = tq.ndim == 0
+        tq = np.atleast_1d(tq)
+        out = np.empty((tq.size, 4 if order == 0 else 3))
+        if order == 0 or (order == 1 and frame == "body"):
+            self._fast.evaluate(tq, order, out)
+        else:
+            self._evaluate_generic(tq, order, frame, out)
+        if order == 0:
+            rot = Rotation.from_quat(out)
+            return rot[0] if scalar else rot
+        return out[0] if scalar else out
+
+    def _evaluate_generic(self, tq, order, frame, out, seg=None):
+        # Reference kernel (all orders, both frames), block by block. ``seg``
+        # forces the segment of each point (u may then lie outside [0, 1]).
+        seg = self._fast.segments(tq) if seg is None else np.asarray(seg)
+        for lo in range(0, tq.size, _CHUNK):
+            sl = slice(lo, lo + _CHUNK)
+            s = seg[sl]
+            h = self._h[s]
+            u = (tq[sl] - self.times[s]) / h
+            beta = _kernel.basis_derivatives(self._coeffs[s], u, h, max(order, 0))
+            quat, derivs = _kernel.evaluate(
+                self._seg_prev[s],
+                self._seg_links[s],
+                self._seg_theta2[s],
+                beta,
+                order,
+                rotation=order == 0 or frame == "space",
+            )
+            if order == 0:
+                out[sl] = quat
+                continue
+            if frame == "space":
+                derivs = _kernel.to_space_frame(quat, derivs)
+            out[sl] = derivs[order - 1]
