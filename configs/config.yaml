@@ -1,0 +1,47 @@
+# The study grid of the reproduction pipeline (validated by workflow/schemas/config.schema.yaml).
+# Travel in mm, angles in rad; degrees only in figures and tables.
+
+geometry_dir: configs/suspension
+geometries: [hmmwv_front, sedan, generic]
+paper_geometry: hmmwv_front          # its figures also go to results/figures/
+
+travel_range: [-80.0, 80.0]          # mm, vertical wheel-centre travel
+truth_samples: 500                   # the paper's exact comparison set
+n_points: [33, 49, 98]               # data points per look-up table
+constant_angle_rtol: 1.0e-12         # spread of the angle between successive points
+
+# Variants of the paper's method (QuaternionBSpline):
+#   nonuniform     constant-angle data points, knots = travel (the paper's method)
+#   uniform-travel uniformly spaced data points, knots = travel (Kim et al.'s uniform case)
+#   uniform-index  constant-angle data points, knots = point index (uniform formulas on
+#                  non-uniform data), evaluated through the piecewise-linear travel -> index map
+variants: [nonuniform, uniform-travel, uniform-index]
+boundaries: [paper, natural, clamped, not-a-knot]
+# Newton for every boundary; fixed-point (eq. 14) wherever it applies (boundary "paper").
+solvers: [fixed-point, newton]
+tol: 1.0e-14                         # rad, solver tolerance
+max_iter:
+  fixed-point: 2000
+  newton: 50
+
+# The paper's method, as plotted in its Figs. 3 and 4.
+paper_method: {variant: nonuniform, boundary: paper, solver: fixed-point}
+
+# "interior" = between data point `first` and data point n - `last_from_end`
+# (outside the first and last k = 4 points, the paper's words).
+interior: {first: 3, last_from_end: 4}
+
+# Peer methods as further variants (same data points, truth and theta_e).
+peers: [scipy-rotationspline, scipy-slerp, squad, quat-cubic, rotvec-cubic-natural, rotvec-cubic-not-a-knot]
+
+convergence:
+  geometry: hmmwv_front
+  n_points: [9, 17, 33, 49, 65, 98, 129, 257, 513]
+
+robustness:
+  steps_deg: [5, 15, 30, 45, 60, 90, 120, 150, 170, 178]
+  spacing_ratios: [1, 2, 5, 10, 100]
+  n: 20
+  seeds: [0, 1, 2]
+
+claims: paper/claims.yaml

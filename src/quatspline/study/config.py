@@ -1,0 +1,74 @@
+"""Checks of the study configuration that a JSON schema cannot express.
+
+The Snakefile validates the config against ``workflow/schemas/config.schema.yaml``
+first, then calls :func:`check_config`, so an invalid config stops before any
+job runs with a ValueError naming the key.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["check_config", "geometry_path"]
+
+
+def geometry_path(config: dict, name: str) -> Path:
+    """Path of the YAML file of geometry ``name``."""
+    return Path(config["geometry_dir"]) / f"{name}.yaml"
+
+
+def check_config(config: dict, base: str | Path = ".") -> None:
+    """Raise ValueError (naming the key) for a config the study cannot run.
+
+    Checks: geometry files exist and load; ``paper_geometry`` and
+    ``convergence.geometry`` are listed geometries; the travel range is
+    ordered and reachable by every geometry; ``not-a-knot`` has n >= 4;
+    the interior definition leaves data points for every n.
+    """
+    from quatspline.suspension import DoubleWishbone, load_geometry
+
+    base = Path(base)
+    lo, hi = config["travel_range"]
+    if not lo < hi:
+        raise ValueError(f"config key 'travel_range': need min < max, got [{lo}, {hi}]")
+    for key in ("paper_geometry",):
+        if config[key] not in config["geometries"]:
+            raise ValueError(
+                f"config key '{key}': {config[key]!r} is not one of 'geometries' "
+                f"{config['geometries']}"
+            )
+    if config["convergence"]["geometry"] not in config["geometries"]:
+        raise ValueError(
+            f"config key 'convergence.geometry': {config['convergence']['geometry']!r} is not "
+            f"one of 'geometries' {config['geometries']}"
+        )
+    for name in config["geometries"]:
+        path = base / geometry_path(config, name)
+        if not path.is_file():
+            raise ValueError(f"config key 'geometries': unknown geometry {name!r} (no file {path})")
+        try:
+            model = DoubleWishbone(load_geometry(path))
+        except ValueError as exc:
+            raise ValueError(f"config key 'geometries': geometry {name!r}: {exc}") from exc
+        tmin, tmax = model.travel_limits()
+        if lo < tmin or hi > tmax:
+            raise ValueError(
+                f"config key 'travel_range': [{lo}, {hi}] mm is outside the reachable travel "
+                f"[{tmin:.2f}, {tmax:.2f}] mm of geometry {name!r}"
+            )
+    ns = list(config["n_points"]) + list(config["convergence"]["n_points"])
+    if "not-a-knot" in config["boundaries"] and min(ns) < 4:
+        raise ValueError(
+            f"config key 'n_points': boundary 'not-a-knot' needs n >= 4, got n = {min(ns)}"
+        )
+    first, last = config["interior"]["first"], config["interior"]["last_from_end"]
+    if min(config["n_points"]) - last <= first:
+        raise ValueError(
+            f"config key 'interior': first={first}, last_from_end={last} leaves no interior for "
+            f"n = {min(config['n_points'])}"
+        )
+    pm = config["paper_method"]
+    if pm["variant"] not in config["variants"] or pm["boundary"] not in config["boundaries"]:
+        raise ValueError("config key 'paper_method': its variant and boundary must be in the grid")
+    if pm["solver"] not in config["solvers"]:
+        raise ValueError("config key 'paper_method': its solver must be in 'solvers'")

@@ -1,0 +1,41 @@
+# Every variant of the grid for one (geometry, n): one job, a few seconds.
+
+
+rule fit_case:
+    input:
+        truth="results/truth/{geometry}.csv",
+        datapoints=lambda w: datapoints(w.geometry, ns=[int(w.n)]),
+        code=lib(*CORE, "study/case.py", "study/variants.py", "study/errors.py",
+                 "study/peers.py", "study/steps.py"),
+    output:
+        **{name: case_table(name) for name in CASE_TABLES},
+    params:
+        samplings=SAMPLINGS,
+        grid={
+            "variants": config["variants"],
+            "boundaries": config["boundaries"],
+            "solvers": config["solvers"],
+            "peers": config["peers"],
+        },
+        tol=config["tol"],
+        max_iter=config["max_iter"],
+        interior=config["interior"],
+        paper_method=config["paper_method"],
+    log:
+        "logs/fit_case/{geometry}_n{n}.log",
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/fit_case.py"
+
+
+rule summary:
+    input:
+        [f"results/fits/{g}/n{n}/summary.csv" for g in GEOMETRIES for n in NS],
+    output:
+        report("results/summary.csv", category="Tables", caption="../report/summary.rst"),
+    log:
+        "logs/summary.log",
+    script:
+        "../scripts/summary.py"

@@ -1,0 +1,18 @@
+# Rerun recordings: the linkage moving along travel, exact vs interpolated upright, theta_e.
+
+
+rule recording:
+    input:
+        geometry=lambda w: str(geometry_path(config, w.geometry)),
+        curve=case_table("curve"),
+        errors=case_table("errors"),
+        code=lib("study/recording.py", "suspension/*.py"),
+    output:
+        "results/rerun/{geometry}_n{n}.rrd",
+    log:
+        "logs/rerun/{geometry}_n{n}.log",
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/recording.py"

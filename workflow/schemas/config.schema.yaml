@@ -1,0 +1,99 @@
+$schema: https://json-schema.org/draft/2020-12/schema
+title: quatspline study configuration
+type: object
+additionalProperties: false
+properties:
+  geometry_dir: {type: string, description: folder with the geometry YAML files}
+  geometries:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
+  paper_geometry: {type: string}
+  travel_range:
+    type: array
+    minItems: 2
+    maxItems: 2
+    items: {type: number}
+  truth_samples: {type: integer, minimum: 10}
+  n_points:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: integer, minimum: 2}
+  constant_angle_rtol: {type: number, exclusiveMinimum: 0}
+  variants:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {enum: [nonuniform, uniform-travel, uniform-index]}
+  boundaries:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {enum: [paper, natural, clamped, not-a-knot]}
+  solvers:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {enum: [fixed-point, newton]}
+  tol: {type: number, exclusiveMinimum: 0}
+  max_iter:
+    type: object
+    additionalProperties: false
+    properties:
+      fixed-point: {type: integer, minimum: 1}
+      newton: {type: integer, minimum: 1}
+    required: [fixed-point, newton]
+  paper_method:
+    type: object
+    additionalProperties: false
+    properties:
+      variant: {enum: [nonuniform, uniform-travel, uniform-index]}
+      boundary: {enum: [paper, natural, clamped, not-a-knot]}
+      solver: {enum: [fixed-point, newton]}
+    required: [variant, boundary, solver]
+  interior:
+    type: object
+    additionalProperties: false
+    properties:
+      first: {type: integer, minimum: 0}
+      last_from_end: {type: integer, minimum: 1}
+    required: [first, last_from_end]
+  peers:
+    type: array
+    uniqueItems: true
+    items:
+      enum: [scipy-rotationspline, scipy-slerp, squad, quat-cubic, rotvec-cubic-natural, rotvec-cubic-not-a-knot]
+  convergence:
+    type: object
+    additionalProperties: false
+    properties:
+      geometry: {type: string}
+      n_points:
+        type: array
+        minItems: 3
+        items: {type: integer, minimum: 5}
+    required: [geometry, n_points]
+  robustness:
+    type: object
+    additionalProperties: false
+    properties:
+      steps_deg:
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 180}
+      spacing_ratios:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 1}
+      n: {type: integer, minimum: 4}
+      seeds:
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 0}
+    required: [steps_deg, spacing_ratios, n, seeds]
+  claims: {type: string}
+required: [geometry_dir, geometries, paper_geometry, travel_range, truth_samples, n_points,
+           constant_angle_rtol, variants, boundaries, solvers, tol, max_iter, paper_method,
+           interior, peers, convergence, robustness, claims]

@@ -1,0 +1,13 @@
+"""Every variant of the grid for one (geometry, n) (rule fit_case)."""
+
+import sys
+
+from quatspline.study.steps import fit_case
+
+sm = snakemake  # noqa: F821
+with open(sm.log[0], "w") as sys.stderr:
+    fit_case(sm.wildcards.geometry, int(sm.wildcards.n), sm.input.truth,
+             dict(zip(sm.params.samplings, sm.input.datapoints, strict=True)),
+             sm.params.grid, sm.params.tol, sm.params.max_iter, sm.params.interior,
+             sm.params.paper_method,
+             {k: sm.output[k] for k in ("summary", "errors", "controls", "diagnostics", "curve")})

@@ -1,0 +1,18 @@
+"""The figure set of one geometry (rule geometry_figures)."""
+
+import sys
+
+from quatspline.study.steps import geometry_figures
+
+sm = snakemake  # noqa: F821
+with open(sm.log[0], "w") as sys.stderr:
+    ns = [int(n) for n in sm.params.n_points]
+    keys = [(s, n) for s in sm.params.samplings for n in ns]
+    geometry_figures(
+        sm.wildcards.geometry,
+        dict(zip(keys, sm.input.datapoints, strict=True)),
+        dict(zip(ns, sm.input.errors, strict=True)),
+        dict(zip(ns, sm.input.diagnostics, strict=True)),
+        dict(zip(ns, sm.input.summaries, strict=True)),
+        sm.params.out_dir, sm.params.paper_method, sm.params.peers, int(sm.params.peer_n),
+    )

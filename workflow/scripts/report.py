@@ -1,0 +1,24 @@
+"""Claims verdicts and results/report.md (rule report)."""
+
+import sys
+
+from quatspline.study.steps import report
+
+sm = snakemake  # noqa: F821
+with open(sm.log[0], "w") as sys.stderr:
+    cases = [(g, int(n)) for g, n in sm.params.cases]
+    extra = {
+        "Convergence order (default geometry)": (
+            "Least-squares slope of -log(error) vs log(n); see results/convergence.csv.",
+            sm.input.orders),
+        "Solver study: fixed-point (eq. 14) vs Newton": (
+            "Iterations and measured contraction factor per sweep, boundary paper.",
+            sm.input.solver_study),
+        "Robustness of the solvers": (
+            "Synthetic paths with growing step angle and knot-spacing ratio; status per solver.",
+            sm.input.robustness),
+    }
+    report(sm.params.config, sm.input.summary, sm.input.claims,
+           dict(zip(cases, sm.input.errors, strict=True)),
+           dict(zip(cases, sm.input.datapoints, strict=True)), sm.input.environment,
+           sm.output.report, sm.output.claims, extra)
