@@ -5,14 +5,15 @@ from snakemake.utils import min_version, validate
 
 min_version("9.0")
 
+from quatspline.study.config import check_config, check_yaml
+
+check_yaml("configs/config.yaml")
+
 
 configfile: "configs/config.yaml"
 
 
 validate(config, "workflow/schemas/config.schema.yaml")
-
-from quatspline.study.config import check_config
-
 check_config(config)
 
 

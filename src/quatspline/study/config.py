@@ -9,7 +9,20 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["check_config", "geometry_path"]
+__all__ = ["check_config", "check_yaml", "geometry_path"]
+
+
+def check_yaml(path) -> None:
+    """Raise ValueError naming the file and line if ``path`` is not valid YAML."""
+    import yaml
+
+    try:
+        with open(path, encoding="utf-8") as fh:
+            yaml.safe_load(fh)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise ValueError(f"{path}: malformed YAML{where}: {getattr(exc, 'problem', exc)}") from None
 
 
 def geometry_path(config: dict, name: str) -> Path:

@@ -145,3 +145,33 @@ def write_recording(path, model, travel, interpolated_quat, errors: pd.DataFrame
             rec.log(f"log10_theta_e/{b}", rr.Scalars(np.log10(max(float(s.iloc[i]), 1e-16))))
     rec.flush()
     rec.disconnect()
+
+
+def read_orientations(path, entity="world/upright/exact"):
+    """Read back the logged orientations of ``entity`` from an ``.rrd``.
+
+    Returns
+    -------
+    travel_um : ndarray (N,) of int64
+        The ``travel_um`` timeline, sorted.
+    quat : ndarray (N, 4) of float32
+        Scalar-last quaternions as stored (rerun keeps them in float32).
+    """
+    from rerun.chunk import RrdReader
+
+    want = "/" + entity.strip("/")
+    times, quats = [], []
+    for chunk in RrdReader(path).stream().to_chunks():
+        if str(chunk.entity_path) != want or chunk.is_static:
+            continue
+        batch = chunk.to_record_batch()
+        names = batch.schema.names
+        col = next(n for n in names if n.endswith("Transform3D:quaternion"))
+        times.append(batch.column(names.index(TIMELINE)).to_numpy())
+        q = batch.column(names.index(col)).to_pylist()
+        quats.append(np.array([row[0] for row in q], dtype=np.float32))
+    if not times:
+        raise ValueError(f"{path}: no orientations logged at {want!r}")
+    t = np.concatenate(times)
+    order = np.argsort(t, kind="stable")
+    return t[order], np.concatenate(quats)[order]

@@ -1,0 +1,126 @@
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import REPO, SMALL, make_workdir, snakemake
+
+from quatspline import QuaternionBSpline, angle_between
+from quatspline.study.errors import mean_spacing_angle
+from quatspline.study.recording import read_orientations
+from quatspline.study.variants import rotations_of
+
+pytestmark = pytest.mark.pipeline
+
+
+def test_dry_run_of_the_default_config():
+    proc = snakemake("-n", "--cores", "2", cwd=REPO)
+    assert "fit_case" in proc.stdout and "report" in proc.stdout
+
+
+def test_small_run_writes_every_output(small_run):
+    for g in SMALL["geometries"]:
+        assert (small_run / f"results/truth/{g}.csv").is_file()
+        for n in SMALL["n_points"]:
+            for s in ("constant-angle", "uniform"):
+                assert (small_run / f"results/datapoints/{g}/{s}_n{n}.csv").is_file()
+            assert (small_run / f"results/rerun/{g}_n{n}.rrd").stat().st_size > 10_000
+        for f in (
+            "fig2_spacing",
+            "fig3_error",
+            "fig4_error_zoom",
+            "boundary_conditions",
+            "knots",
+            "solver_convergence",
+            "peers",
+        ):
+            for ext in ("png", "pdf", "csv"):
+                assert (small_run / f"results/figures/{g}/{f}.{ext}").stat().st_size > 1000
+    for f in ("geometries", "convergence", "robustness", "fig3_error"):
+        assert (small_run / f"results/figures/{f}.png").is_file()
+    report = (small_run / "results/report.md").read_text()
+    assert "## Claims" in report and "reproduced" in report
+    env = json.loads((small_run / "results/environment.json").read_text())
+    assert env["numpy"] == np.__version__ and env["rerun-sdk"]
+
+
+def test_summary_agrees_with_the_library(small_run):
+    summary = pd.read_csv(small_run / "results/summary.csv")
+    want = {
+        "geometry",
+        "n",
+        "variant",
+        "boundary",
+        "solver",
+        "theta_deg",
+        "max_err",
+        "interior_max_err",
+        "rms_err",
+        "argmax_travel_mm",
+        "iterations",
+        "residual_rad",
+        "fit_seconds",
+        "converged",
+    }
+    assert want <= set(summary.columns)
+    assert set(summary.geometry) == set(SMALL["geometries"])
+    truth = pd.read_csv(small_run / "results/truth/hmmwv_front.csv")
+    dp = pd.read_csv(small_run / "results/datapoints/hmmwv_front/constant-angle_n13.csv")
+    data = rotations_of(dp)
+    s = QuaternionBSpline(dp.travel_mm.to_numpy(), data, boundary="natural", solver="newton")
+    te = angle_between(rotations_of(truth), s(truth.travel_mm.to_numpy())) / mean_spacing_angle(
+        data
+    )
+    row = summary[
+        (summary.geometry == "hmmwv_front")
+        & (summary.n == 13)
+        & (summary.variant == "nonuniform")
+        & (summary.boundary == "natural")
+        & (summary.solver == "newton")
+    ].iloc[0]
+    # Same data, same code path: equal to rounding of the CSV round trip.
+    assert row.max_err == pytest.approx(te.max(), rel=1e-12)
+    assert row.argmax_travel_mm == pytest.approx(truth.travel_mm[np.argmax(te)])
+    assert bool(row.converged)
+
+
+def test_recording_holds_the_truth_orientations(small_run):
+    truth = pd.read_csv(small_run / "results/truth/sedan.csv")
+    t, q = read_orientations(small_run / "results/rerun/sedan_n13.rrd")
+    np.testing.assert_array_equal(t, np.round(truth.travel_mm.to_numpy() * 1000).astype(int))
+    # rerun stores float32: agreement to float32 rounding of unit quaternion components.
+    np.testing.assert_allclose(q, truth[["qx", "qy", "qz", "qw"]].to_numpy(), atol=1.2e-7)
+
+
+def test_second_run_does_nothing(small_run):
+    proc = snakemake("-n", "--cores", "2", cwd=small_run)
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize(
+    "override,match",
+    [
+        (
+            {"geometries": ["hmmwv_front", "nope"]},
+            "config key 'geometries': unknown geometry 'nope'",
+        ),
+        ({"n_points": [3, 33]}, "config key 'n_points': boundary 'not-a-knot' needs n >= 4"),
+        ({"travel_range": [-500.0, 80.0]}, "config key 'travel_range'"),
+        ({"boundaries": ["paper", "periodic"]}, "periodic"),
+        ({"paper_geometry": "sedan", "geometries": ["hmmwv_front"]}, "config key 'paper_geometry'"),
+    ],
+)
+def test_invalid_config_stops_before_any_job(tmp_path, override, match):
+    work = make_workdir(tmp_path, **override)
+    proc = snakemake("--cores", "1", cwd=work, check=False)
+    assert proc.returncode != 0
+    assert match in proc.stdout + proc.stderr
+    assert not (work / "results").exists()
+
+
+def test_malformed_yaml_is_reported(tmp_path):
+    work = make_workdir(tmp_path)
+    (work / "configs" / "config.yaml").write_text("geometries: [hmmwv_front\n")
+    proc = snakemake("--cores", "1", cwd=work, check=False)
+    assert proc.returncode != 0
+    assert "configs/config.yaml: malformed YAML at line 2" in proc.stdout + proc.stderr
