@@ -43,22 +43,52 @@ class SegmentTable:
     """
 
     def __init__(self, times, coeffs, q_prev, links):
+        theta, axes = [], []
+        for m in range(3):
+            th, ax = _norm_and_axis(links[:, m, 0], links[:, m, 1], links[:, m, 2])
+            theta.append(th)
+            axes.append(ax)
+        self._fill(times, coeffs, q_prev, theta, axes)
+
+    @classmethod
+    def from_controls(cls, times, coeffs, controls, links):
+        """Table from all control quaternions (n + 1, 4) and their links (n + 1, 3).
+
+        The same table as ``SegmentTable(times, coeffs, controls[:n - 1],
+        links[i:i + 3] per segment i)``, with each link's norm and axis computed once.
+        """
+        nseg = times.size - 1
+        theta, axis = _norm_and_axis(links[:, 0], links[:, 1], links[:, 2])
+        out = object.__new__(cls)
+        out._fill(
+            times,
+            coeffs,
+            controls[:nseg],
+            [theta[m : m + nseg] for m in range(3)],
+            [[v[m : m + nseg] for v in axis] for m in range(3)],
+        )
+        return out
+
+    def _fill(self, times, coeffs, q_prev, theta, axes):
+        # Built column by column in transposed form (contiguous rows), then
+        # transposed once into the row-per-segment layout that queries gather.
         h = np.diff(times)
-        theta = np.sqrt(np.sum(links**2, axis=-1))  # (nseg, 3)
-        safe = np.where(theta > 0, theta, 1.0)
-        axes = np.where(theta[..., None] > 0, links / safe[..., None], [1.0, 0.0, 0.0])
-        half = 0.5 * theta[..., None] * coeffs  # (nseg, 3, 4)
-        n1, n2 = axes[:, 0], axes[:, 1]
-        cols = [
-            times[:-1, None],
-            (1.0 / h)[:, None],
-            half.reshape(-1, 12),
-            q_prev,
-            axes.reshape(-1, 9),
-            np.sum(n1 * n2, axis=-1)[:, None],
-            np.cross(n1, n2),
-        ]
-        self._table = np.ascontiguousarray(np.concatenate(cols, axis=1))
+        cols = np.empty((31, h.size))
+        cols[0] = times[:-1]
+        np.divide(1.0, h, out=cols[1])
+        for m in range(3):
+            half = 0.5 * theta[m]
+            for p in range(4):
+                np.multiply(half, coeffs[:, m, p], out=cols[2 + 4 * m + p])
+            for k in range(3):
+                cols[18 + 3 * m + k] = axes[m][k]
+        cols[14:18] = q_prev.T
+        (ax, ay, az), (bx, by, bz) = axes[0], axes[1]
+        cols[27] = ax * bx + ay * by + az * bz
+        cols[28] = ay * bz - az * by
+        cols[29] = az * bx - ax * bz
+        cols[30] = ax * by - ay * bx
+        self._table = np.ascontiguousarray(cols.T)
         self._times = times
         self._setup_bins(times)
 
@@ -73,10 +103,11 @@ class SegmentTable:
             return  # extreme spacing ratios: binary search instead
         scale = nbins / span
         kb = self._bin_of(times[1:-1], scale, nbins)
-        if kb.size and np.max(np.bincount(kb)) > 1:
+        counts = np.bincount(kb, minlength=nbins)
+        if kb.size and np.max(counts) > 1:
             return
         self._bin_scale, self._nbins = scale, nbins
-        self._bin_seg = np.searchsorted(kb, np.arange(nbins), side="left")
+        self._bin_seg = np.cumsum(counts) - counts  # interior knots in lower bins
         self._bin_knot = np.full(nbins, np.inf)
         self._bin_knot[kb] = times[1:-1]
 
@@ -115,6 +146,17 @@ class SegmentTable:
                     for m in range(3)
                 ]
                 _body_rate(g, phi, dphi, out[lo : lo + _BLOCK])
+
+
+def _norm_and_axis(x, y, z):
+    """Norms and unit axes of rotation vectors given by components (any axis if zero)."""
+    theta = np.sqrt(x * x + y * y + z * z)
+    zero = theta == 0
+    safe = np.where(zero, 1.0, theta)
+    axis = [x / safe, y / safe, z / safe]
+    if zero.any():
+        axis = [np.where(zero, e, v) for e, v in zip((1.0, 0.0, 0.0), axis, strict=True)]
+    return theta, axis
 
 
 def _rotation(g, phi, out):

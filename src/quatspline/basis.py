@@ -59,7 +59,7 @@ def extend_knots(times: np.ndarray, extension: str = "repeat") -> np.ndarray:
 def _bspline_polys(knots: np.ndarray) -> np.ndarray:
     """Order-4 B-splines non-zero on each segment, as cubics in u.
 
-    Returns shape (n - 1, 4, 4): ``[segment, l, power]`` is the coefficient of
+    Returns shape (4, 4, n - 1): ``[l, power, segment]`` is the coefficient of
     ``u**power`` of ``B_{i-1+l}`` on segment ``i``.
     """
     nseg = knots.size - 7
@@ -81,7 +81,7 @@ def _bspline_polys(knots: np.ndarray) -> np.ndarray:
                 den = kw[d + k] - kw[d + 1]
                 _add_linear(new[r], polys[r], (kw[d + k] - kw[2]) / den, -h / den)
         polys = new
-    return np.transpose(polys, (2, 0, 1))
+    return polys
 
 
 def _add_linear(acc, poly, offset, slope):
@@ -104,8 +104,12 @@ def cumulative_basis(knots: np.ndarray) -> np.ndarray:
         ``[i, m - 1, p]`` is the coefficient of ``u**p`` of ``B~_{i-1+m}`` on
         segment ``i``, with ``u = (t - T_i) / (T_{i+1} - T_i)``.
     """
-    polys = _bspline_polys(np.asarray(knots, dtype=float))
-    return np.cumsum(polys[:, ::-1, :], axis=1)[:, ::-1, :][:, 1:, :]
+    polys = _bspline_polys(np.asarray(knots, dtype=float))  # (l, power, segment)
+    out = np.empty((3, 4, polys.shape[2]))
+    out[2] = polys[3]
+    np.add(polys[2], out[2], out=out[1])  # the same order of sums as a reversed cumsum
+    np.add(polys[1], out[1], out=out[0])
+    return np.ascontiguousarray(out.transpose(2, 0, 1))
 
 
 def interpolation_weights(cumulative: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -22,12 +22,13 @@ end (:mod:`quatspline.boundary`).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg.lapack import dgbsv
 
-from quatspline import _quat
+from quatspline import _fastfit, _quat
 from quatspline._so3poly import LinkFunctions
 from quatspline.boundary import EndCondition
 from quatspline.errors import ConvergenceError
@@ -77,6 +78,11 @@ def interpolation_residual(controls, data, a, b):
         _quat.exp(links[1:], b),
     )
     return _quat.log(_quat.mul(_quat.conj(data), p))
+
+
+def _norm(f):
+    # Not np.linalg.norm: its BLAS dot may start threads, slow on a busy machine.
+    return float(np.sqrt(np.sum(f * f)))
 
 
 def _max_angle(residual):
@@ -179,31 +185,76 @@ def _interpolation_blocks(controls, data, a, b, residual):
     return blocks
 
 
+@functools.lru_cache(maxsize=16)
+def _step_factors_cached(w, deps):
+    deps = np.array(deps)
+    pert = np.zeros((deps.size, 3, w, 3))
+    pert[np.arange(deps.size), :, deps, :] = np.eye(3)[None] * _COMPLEX_STEP
+    out = _quat.exp(1j * pert)
+    out.setflags(write=False)
+    return out
+
+
+def _step_factors(w, deps):
+    """``exp(i h e)`` (deps, 3, w, 4) perturbing window position ``deps[a]`` along axis ``d``."""
+    return _step_factors_cached(w, tuple(int(d) for d in deps))
+
+
 def _end_rows(cond: EndCondition, window):
-    """Residual (3,) and Jacobian (3, len(depends), 3) of an end condition (complex step).
+    """Jacobian (3, len(depends), 3) of an end condition (complex step).
 
     Only the window positions ``cond.depends`` are perturbed: the others enter
     with basis weights whose value and first two derivatives vanish there.
     """
     w, deps = cond.width, cond.depends
-    res = cond.residual(window[None])[0]
-    pert = np.zeros((deps.size, 3, w, 3))
-    pert[np.arange(deps.size), :, deps, :] = np.eye(3)[None] * _COMPLEX_STEP
     shape = (deps.size, 3, w, 4)
-    stepped = _quat.mul(np.broadcast_to(window.astype(complex), shape), _quat.exp(1j * pert))
+    stepped = _quat.mul(np.broadcast_to(window.astype(complex), shape), _step_factors(w, deps))
     jac = np.imag(cond.residual(stepped)) / _COMPLEX_STEP  # (deps, 3 dirs, 3 comps)
-    return np.real(res), np.transpose(jac, (2, 0, 1))
+    return np.transpose(jac, (2, 0, 1))
 
 
 def _residual_vector(controls, data, a, b, start, end):
+    """Residual vector (3 n + 6,) in rad: start condition, ``r_0 .. r_{n-1}``, end condition.
+
+    Reference implementation; :func:`newton` uses :func:`_residual_from_state`.
+    """
     r = interpolation_residual(controls, data, a, b)
     rs = start.residual(controls[None, : start.width])[0]
     re = end.residual(controls[None, -end.width :])[0]
     return np.concatenate([rs, r.ravel(), re])
 
 
+def _residual_from_state(state, start, end):
+    """:func:`_residual_vector` at the controls of a :class:`quatspline._fastfit.State`."""
+    q = state.qc.T
+    f = np.empty(3 * state.residual[0].size + 6)
+    f[:3] = start.residual(q[None, : start.width])[0]
+    state.residual_flat(f[3:-3])
+    f[-3:] = end.residual(q[None, -end.width :])[0]
+    return f
+
+
+def _bandwidth(start, end, m):
+    end_cols = m - end.width + end.depends
+    return 3 * max(1, int(start.depends.max()), int(m - 1 - end_cols.min())) + 2
+
+
+def _write_end_rows(ab, band, controls, start, end):
+    m = controls.shape[0]
+    js = _end_rows(start, controls[: start.width])
+    je = _end_rows(end, controls[-end.width :])
+    for rows, cols, jac in ((0, start.depends, js), (m - 1, m - end.width + end.depends, je)):
+        r = 3 * rows + np.arange(3)[:, None, None]
+        c = 3 * cols[None, :, None] + np.arange(3)[None, None, :]
+        ab[2 * band + r - c, np.broadcast_to(c, jac.shape)] = jac
+
+
 def _banded_system(controls, data, a, b, start, end, residual):
     """Jacobian at ``controls`` in LAPACK ``gbsv`` band storage, and its bandwidth.
+
+    Reference assembly from :func:`_interpolation_blocks`; :func:`newton` uses
+    :func:`_banded_system_from_state`, whose column-wise kernels
+    (:mod:`quatspline._fastfit`) write the same entries.
 
     Block row 0 is the start condition, rows 1..n the interpolation conditions,
     row n + 1 the end condition; block column c + 1 is control point ``q_c``.
@@ -213,11 +264,7 @@ def _banded_system(controls, data, a, b, start, end, residual):
     n = data.shape[0]
     m = n + 2
     blocks = _interpolation_blocks(controls, data, a, b, residual)
-    _, js = _end_rows(start, controls[: start.width])
-    _, je = _end_rows(end, controls[-end.width :])
-    start_cols = start.depends
-    end_cols = m - end.width + end.depends
-    band = 3 * max(1, int(start_cols.max()), int(m - 1 - end_cols.min())) + 2
+    band = _bandwidth(start, end, m)
     ab = np.zeros((3 * band + 1, 3 * m))
     # Interpolation row i+1, column i+j: entry (k, l) lies on one diagonal for all i.
     for j in range(3):
@@ -225,11 +272,29 @@ def _banded_system(controls, data, a, b, start, end, residual):
             for c in range(3):
                 col = 3 * j + c
                 ab[2 * band + 3 * (1 - j) + k - c, col : col + 3 * n : 3] = blocks[j, :, k, c]
-    for rows, cols, jac in ((0, start_cols, js), (m - 1, end_cols, je)):
-        r = 3 * rows + np.arange(3)[:, None, None]
-        c = 3 * cols[None, :, None] + np.arange(3)[None, None, :]
-        ab[2 * band + r - c, np.broadcast_to(c, jac.shape)] = jac
+    _write_end_rows(ab, band, controls, start, end)
     return ab, band
+
+
+def _banded_system_from_state(state, start, end, left_jr_inv=True):
+    """:func:`_banded_system` at the controls of a :class:`quatspline._fastfit.State`.
+
+    With ``left_jr_inv=False`` block row ``i + 1`` is multiplied by
+    ``J_r(r_i)``, which leaves the Newton step unchanged
+    (:meth:`quatspline._fastfit.State.blocks`).
+    """
+    m = state.qc.shape[1]
+    band = _bandwidth(start, end, m)
+    shape = (3 * band + 1, 3 * m)
+    # Assembled in C order (the blocks go along diagonals, i.e. rows), solved
+    # in Fortran order; both buffers are reused over the steps of a solve.
+    ab = state.workspace("band", shape)
+    ab.fill(0.0)
+    state.write_blocks(ab, band, left_jr_inv)
+    _write_end_rows(ab, band, state.qc.T, start, end)
+    ab_f = state.workspace("band_f", shape[::-1]).T
+    ab_f[...] = ab
+    return ab_f, band
 
 
 def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, max_iter):
@@ -240,13 +305,15 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
     step, index 0 being the initial guess. A step that does not decrease the
     residual norm is halved (up to 30 times) before giving up.
     """
-    q = np.array(controls, dtype=float)
-    f = _residual_vector(q, data, a, b, start, end)
+    fit = _fastfit.Interpolation(data, a, b)
+    state = fit.state(np.asarray(controls, dtype=float).T)
+    f = _residual_from_state(state, start, end)
     history = [float(np.max(np.abs(f)))]
     for it in range(1, max_iter + 1):
         if history[-1] <= tol:
-            return SolveResult(q, it - 1, history)
-        ab, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
+            return SolveResult(state.qc.T.copy(), it - 1, history)
+        # Interpolation rows without their left factor J_r^-1(r_i): same step.
+        ab, band = _banded_system_from_state(state, start, end, left_jr_inv=False)
         _, _, dx, info = dgbsv(band, band, ab, -f, overwrite_ab=True)
         if info != 0 or not np.all(np.isfinite(dx)):
             raise ConvergenceError(
@@ -256,18 +323,17 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
                 history=history,
             )
         dx = dx.reshape(-1, 3)
-        norm0 = float(np.linalg.norm(f))
+        norm0 = _norm(f)
         step = 1.0
         for _ in range(30):
-            trial = _quat.mul(q, _quat.exp(dx, step))
-            links = link_vectors(trial)
-            if np.all(np.isfinite(links)) and np.max(_quat.dot3(links, links)) < MAX_LINK_ANGLE**2:
-                f_trial = _residual_vector(trial, data, a, b, start, end)
-                if np.linalg.norm(f_trial) < norm0:
+            trial = fit.state(_fastfit.step_controls(state.qc, dx, step))
+            if trial.links_ok(MAX_LINK_ANGLE):
+                f_trial = _residual_from_state(trial, start, end)
+                if _norm(f_trial) < norm0:
                     break
             step *= 0.5
         else:
-            worst = float(np.sqrt(np.max(_quat.dot3(*(2 * [link_vectors(q)])))))
+            worst = float(np.sqrt(np.max(state.link_t2)))
             raise ConvergenceError(
                 f"Newton stagnated at residual {history[-1]:.3g} rad after {it - 1} steps "
                 f"(tol={tol:g}): no step along the Newton direction decreases it; largest "
@@ -276,8 +342,9 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
                 residual=history[-1],
                 history=history,
             )
-        q, f = trial, f_trial
+        state, f = trial, f_trial
         history.append(float(np.max(np.abs(f))))
+    q = state.qc.T.copy()
     if history[-1] <= tol:
         return SolveResult(q, max_iter, history)
     raise ConvergenceError(

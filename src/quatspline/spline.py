@@ -11,9 +11,10 @@ on a non-uniform knot vector, with control points solved so that
 from __future__ import annotations
 
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.transform import Rotation
 
-from quatspline import _kernel, _quat, _validate
+from quatspline import _fastfit, _kernel, _quat, _validate
 from quatspline._fasteval import SegmentTable
 from quatspline.basis import (
     KNOT_EXTENSIONS,
@@ -22,8 +23,7 @@ from quatspline.basis import (
     interpolation_weights,
 )
 from quatspline.boundary import BOUNDARIES, EndCondition
-from quatspline.metrics import angle_between
-from quatspline.solvers import fixed_point, link_vectors, newton
+from quatspline.solvers import fixed_point, newton
 
 __all__ = ["QuaternionBSpline", "SOLVERS", "BOUNDARIES"]
 
@@ -193,22 +193,28 @@ class QuaternionBSpline:
         self.residual_history = result.history
         self.converged = result.converged
         self._set_controls(result.controls)
-        self.residual = float(np.max(angle_between(self(t), Rotation.from_quat(data))))
+        # Max angle between s(T_i) (the fast evaluation path) and Q_i.
+        curve = np.empty((t.size, 4))
+        self._fast.evaluate(t, 0, curve)
+        self.residual = float(np.max(_fastfit.relative_angles(curve, data)))
 
     def _set_controls(self, controls: np.ndarray) -> None:
         # Continuous signs (q_c . q_{c-1} >= 0) for readable control points.
         q = np.array(controls, dtype=float)
-        flips = np.cumsum(np.sum(q[1:] * q[:-1], axis=1) < 0) % 2
-        q[1:][flips == 1] *= -1.0
-        q /= np.linalg.norm(q, axis=1, keepdims=True)
+        x, y, z, w = q.T
+        dots = x[1:] * x[:-1] + y[1:] * y[:-1] + z[1:] * z[:-1] + w[1:] * w[:-1]
+        flips = np.cumsum(dots < 0) % 2
+        sign = np.ones(q.shape[0])
+        sign[1:][flips == 1] = -1.0
+        q *= (sign / np.sqrt(x * x + y * y + z * z + w * w))[:, None]
         self._controls = q
-        links = link_vectors(q)
-        seg = np.arange(self._h.size)
-        window = seg[:, None] + np.arange(3)  # links of segment i: i, i+1, i+2
-        self._seg_prev = q[seg]  # q_{i-1} sits at array position i
-        self._seg_links = links[window]
-        self._seg_theta2 = _quat.dot3(self._seg_links, self._seg_links)
-        self._fast = SegmentTable(self.times, self._coeffs, self._seg_prev, self._seg_links)
+        links = _fastfit.link_vectors(q)
+        nseg = self._h.size
+        # Read-only views: segment i uses q_{i-1} (array position i) and links i, i+1, i+2.
+        self._seg_prev = q[:nseg]
+        self._seg_links = sliding_window_view(links, 3, axis=0).transpose(0, 2, 1)
+        self._seg_theta2 = sliding_window_view(_quat.dot3(links, links), 3)
+        self._fast = SegmentTable.from_controls(self.times, self._coeffs, q, links)
 
     @property
     def control_points(self) -> Rotation:

@@ -1,0 +1,147 @@
+"""Column-wise fast kernels (_fastfit) against the reference kernels (_quat, _so3poly)."""
+
+import numpy as np
+import pytest
+from cases import smooth_path
+from scipy.spatial.transform import Rotation
+
+from quatspline import ConvergenceError, QuaternionBSpline, _fastfit, _quat
+from quatspline.basis import cumulative_basis, extend_knots, interpolation_weights
+from quatspline.boundary import EndCondition
+from quatspline.solvers import (
+    _banded_system,
+    _banded_system_from_state,
+    _interpolation_blocks,
+    _residual_from_state,
+    _residual_vector,
+    interpolation_residual,
+    link_vectors,
+)
+
+
+def _problem(n, seed, step, ratio=3.0):
+    t, r = smooth_path(n, seed=seed, step=step, ratio=ratio)
+    coeffs = cumulative_basis(extend_knots(t))
+    a, b = interpolation_weights(coeffs)
+    return t, r.as_quat(), coeffs, a, b
+
+
+def _controls(data, kind, seed):
+    """Control points (n + 2, 4) of several kinds, away from the solution."""
+    rng = np.random.default_rng(seed)
+    m = data.shape[0] + 2
+    q = np.concatenate([data[:1], data, data[-1:]])
+    if kind == "perturbed":  # residuals of order 0.05 rad
+        q = _quat.mul(q, _quat.exp(0.05 * rng.normal(size=(m, 3))))
+    elif kind == "tiny":  # residuals on the series branches
+        q = _quat.mul(q, _quat.exp(1e-5 * rng.normal(size=(m, 3))))
+    elif kind == "large":  # links up to about 2.5 rad
+        q = _quat.exp(np.cumsum(0.8 * rng.normal(size=(m, 3)), axis=0))
+    elif kind == "mixed":  # every other link below the series threshold, one exactly zero
+        q = np.repeat(q[::2], 2, axis=0)[:m]
+        q[1::2] = _quat.mul(q[1::2], _quat.exp(1e-5 * rng.normal(size=(q[1::2].shape[0], 3))))
+        q[3] = q[2]
+    # Random signs: the kernels must not depend on the sign of a quaternion.
+    return q * rng.choice([-1.0, 1.0], size=(m, 1))
+
+
+KINDS = ["perturbed", "tiny", "large", "mixed"]
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_state_links_and_residual_match_reference(kind):
+    t, data, coeffs, a, b = _problem(30, 2, 0.3)
+    q = _controls(data, kind, 1)
+    state = _fastfit.Interpolation(data, a, b).state(q.T)
+    np.testing.assert_allclose(np.array(state.links).T, link_vectors(q), rtol=0, atol=2e-15)
+    ref = interpolation_residual(q, data, a, b)
+    np.testing.assert_allclose(np.array(state.residual).T, ref, rtol=0, atol=2e-15)
+    np.testing.assert_allclose(state.link_t2, _quat.dot3(*(2 * [link_vectors(q)])), rtol=1e-14)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_jacobian_blocks_match_reference(kind):
+    t, data, coeffs, a, b = _problem(30, 3, 0.3)
+    q = _controls(data, kind, 2)
+    state = _fastfit.Interpolation(data, a, b).state(q.T)
+    fast = np.array(state.blocks())  # [j, k, c, i]
+    ref = _interpolation_blocks(q, data, a, b, interpolation_residual(q, data, a, b))
+    np.testing.assert_allclose(np.moveaxis(fast, 3, 1), ref, rtol=0, atol=1e-13)
+
+
+NEWTON_CASES = [
+    ("paper", None, None),
+    ("natural", None, None),
+    ("clamped", np.array([0.1, -0.2, 0.3]), np.array([0.0, 0.05, -0.1])),
+    ("not-a-knot", None, None),
+]
+
+
+@pytest.mark.parametrize("boundary,w0,w1", NEWTON_CASES)
+def test_banded_system_and_residual_vector_match_reference(boundary, w0, w1):
+    t, data, coeffs, a, b = _problem(12, 4, 0.25)
+    h = np.diff(t)
+    q = _controls(data, "perturbed", 3)
+    tgt = (q[0], q[-1]) if boundary == "paper" else (w0, w1)
+    start = EndCondition(boundary, "start", coeffs, h, tgt[0])
+    end = EndCondition(boundary, "end", coeffs, h, tgt[1])
+    state = _fastfit.Interpolation(data, a, b).state(q.T)
+    f = _residual_vector(q, data, a, b, start, end)
+    np.testing.assert_allclose(_residual_from_state(state, start, end), f, rtol=0, atol=2e-15)
+    ref, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
+    fast, band_fast = _banded_system_from_state(state, start, end)
+    assert band_fast == band
+    np.testing.assert_allclose(fast, ref, rtol=0, atol=1e-13)
+
+
+def test_fortran_ordered_band_gets_the_same_entries():
+    t, data, coeffs, a, b = _problem(20, 5, 0.2)
+    state = _fastfit.Interpolation(data, a, b).state(_controls(data, "perturbed", 4).T)
+    c_order = np.zeros((16, 3 * 22))
+    f_order = np.zeros((16, 3 * 22), order="F")
+    state.write_blocks(c_order, 5)
+    state.write_blocks(f_order, 5)
+    np.testing.assert_array_equal(c_order, f_order)
+
+
+@pytest.mark.parametrize("scale", [1.0, 0.5, 1e-4, 0.0])
+def test_step_controls_matches_reference(scale):
+    rng = np.random.default_rng(6)
+    q = Rotation.random(40, random_state=7).as_quat()
+    dx = rng.normal(size=(40, 3))
+    dx[:5] *= 1e-6  # series branch
+    dx[5] = 0.0
+    fast = _fastfit.step_controls(np.ascontiguousarray(q.T), dx, scale).T
+    np.testing.assert_allclose(fast, _quat.mul(q, _quat.exp(dx, scale)), rtol=0, atol=1e-15)
+
+
+def test_newton_history_matches_a_reference_newton_step():
+    # One Newton step from the initial guess with the reference residual and Jacobian.
+    from scipy.linalg import solve_banded
+
+    t, r = smooth_path(40, seed=8, step=0.2)
+    with pytest.raises(ConvergenceError) as info:
+        QuaternionBSpline(t, r, solver="newton", max_iter=1)
+    history = info.value.history
+    data = r.as_quat()
+    h = np.diff(t)
+    coeffs = cumulative_basis(extend_knots(t))
+    a, b = interpolation_weights(coeffs)
+    d0 = _quat.log(_quat.mul(_quat.conj(data[0]), data[1]))
+    d1 = _quat.log(_quat.mul(_quat.conj(data[-2]), data[-1]))
+    q0 = np.concatenate(
+        [
+            _quat.mul(data[0], _quat.exp(d0, -1.0))[None],
+            data,
+            _quat.mul(data[-1], _quat.exp(d1))[None],
+        ]
+    )
+    start = EndCondition("paper", "start", coeffs, h, q0[0])
+    end = EndCondition("paper", "end", coeffs, h, q0[-1])
+    f = _residual_vector(q0, data, a, b, start, end)
+    ab, band = _banded_system(q0, data, a, b, start, end, f[3:-3].reshape(-1, 3))
+    dx = solve_banded((band, band), ab[band:], -f)
+    q1 = _quat.mul(q0, _quat.exp(dx.reshape(-1, 3)))
+    f1 = _residual_vector(q1, data, a, b, start, end)
+    assert history[0] == pytest.approx(np.max(np.abs(f)), rel=1e-14)
+    assert history[1] == pytest.approx(np.max(np.abs(f1)), rel=1e-6)
