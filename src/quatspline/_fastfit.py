@@ -208,14 +208,15 @@ class State:
         self._res = (rt2, rf, raw)
         self._a, self._b = a, b
 
-    def workspace(self, name, shape):
+    def workspace(self, name, shape, zeros=False):
         """Scratch array ``name`` of ``shape``, shared by the states of one solve.
 
-        Reused from step to step (no fresh pages); its content is undefined.
+        Reused from step to step (no fresh pages). Its content is what the last
+        user left, or zeros (``zeros=True``) or undefined when first made.
         """
         buf = self._workspace.get(name)
         if buf is None or buf.shape != shape:
-            buf = self._workspace[name] = np.empty(shape)
+            buf = self._workspace[name] = np.zeros(shape) if zeros else np.empty(shape)
         return buf
 
     def links_ok(self, max_angle):

@@ -56,38 +56,45 @@ def extend_knots(times: np.ndarray, extension: str = "repeat") -> np.ndarray:
     return np.concatenate([head, t, tail])
 
 
-def _bspline_polys(knots: np.ndarray) -> np.ndarray:
+def _bspline_polys(knots: np.ndarray) -> list:
     """Order-4 B-splines non-zero on each segment, as cubics in u.
 
-    Returns shape (4, 4, n - 1): ``[l, power, segment]`` is the coefficient of
+    Returns ``polys[l][power]``, arrays (n - 1,): the coefficient of
     ``u**power`` of ``B_{i-1+l}`` on segment ``i``.
     """
     nseg = knots.size - 7
     # Knot window around each segment: kw[d] = knots[a + d - 2], d = 0..5, where
     # knots[a] = T_i starts segment i; t = T_i + h u with h = T_{i+1} - T_i.
-    kw = np.stack([knots[d : d + nseg] for d in range(1, 7)])
+    kw = [knots[d : d + nseg] for d in range(1, 7)]
     h = kw[3] - kw[2]
-    # polys[r] holds N_{b,k} for b = a - k + 1 + r as (power, segment) arrays.
-    polys = np.zeros((1, 4, nseg))
-    polys[0, 0] = 1.0
+    # polys[r][p] holds the u**p coefficient of N_{b,k}, b = a - k + 1 + r; only
+    # the powers p < k that can be non-zero are stored.
+    polys = [[np.ones(nseg)]]
     for k in range(2, 5):
-        new = np.zeros((k, 4, nseg))
+        new = []
         for r in range(k):
             d = 2 - k + 1 + r  # window index of knot b
+            terms = []  # (offset + slope u) * poly, in the order they are summed
             if r >= 1:  # (t - T_b) / (T_{b+k-1} - T_b) * N_{b,k-1}
                 den = kw[d + k - 1] - kw[d]
-                _add_linear(new[r], polys[r - 1], (kw[2] - kw[d]) / den, h / den)
+                terms.append(((kw[2] - kw[d]) / den, h / den, polys[r - 1]))
             if r <= k - 2:  # (T_{b+k} - t) / (T_{b+k} - T_{b+1}) * N_{b+1,k-1}
                 den = kw[d + k] - kw[d + 1]
-                _add_linear(new[r], polys[r], (kw[d + k] - kw[2]) / den, -h / den)
+                terms.append(((kw[d + k] - kw[2]) / den, -h / den, polys[r]))
+            new.append(_sum_linear(terms, k))
         polys = new
     return polys
 
 
-def _add_linear(acc, poly, offset, slope):
-    """``acc += (offset + slope u) * poly`` for (power, segment) coefficient arrays."""
-    acc += offset * poly
-    acc[1:] += slope * poly[:-1]
+def _sum_linear(terms, k):
+    """Coefficients (k powers) of ``sum (offset + slope u) * poly`` over ``terms``."""
+    out = [None] * k
+    for offset, slope, poly in terms:
+        for shift, factor in ((0, offset), (1, slope)):
+            for p, c in enumerate(poly):
+                part = factor * c
+                out[p + shift] = part if out[p + shift] is None else out[p + shift] + part
+    return out
 
 
 def cumulative_basis(knots: np.ndarray) -> np.ndarray:
@@ -104,12 +111,14 @@ def cumulative_basis(knots: np.ndarray) -> np.ndarray:
         ``[i, m - 1, p]`` is the coefficient of ``u**p`` of ``B~_{i-1+m}`` on
         segment ``i``, with ``u = (t - T_i) / (T_{i+1} - T_i)``.
     """
-    polys = _bspline_polys(np.asarray(knots, dtype=float))  # (l, power, segment)
-    out = np.empty((3, 4, polys.shape[2]))
-    out[2] = polys[3]
-    np.add(polys[2], out[2], out=out[1])  # the same order of sums as a reversed cumsum
-    np.add(polys[1], out[1], out=out[0])
-    return np.ascontiguousarray(out.transpose(2, 0, 1))
+    polys = _bspline_polys(np.asarray(knots, dtype=float))
+    out = np.empty((polys[0][0].size, 3, 4))
+    for p in range(4):
+        # B~_{i-1+m} = sum_{l >= m} B_{i-1+l}, summed from the last (as a reversed cumsum).
+        out[:, 2, p] = polys[3][p]
+        np.add(polys[2][p], out[:, 2, p], out=out[:, 1, p])
+        np.add(polys[1][p], out[:, 1, p], out=out[:, 0, p])
+    return out
 
 
 def interpolation_weights(cumulative: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

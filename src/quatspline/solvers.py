@@ -279,6 +279,8 @@ def _banded_system(controls, data, a, b, start, end, residual):
 def _banded_system_from_state(state, start, end, left_jr_inv=True):
     """:func:`_banded_system` at the controls of a :class:`quatspline._fastfit.State`.
 
+    Returns a Fortran-ordered band (``gbsv`` works on it in place) whose rows
+    ``0 .. band - 1``, the fill-in space of the LU factorisation, are not set.
     With ``left_jr_inv=False`` block row ``i + 1`` is multiplied by
     ``J_r(r_i)``, which leaves the Newton step unchanged
     (:meth:`quatspline._fastfit.State.blocks`).
@@ -288,12 +290,12 @@ def _banded_system_from_state(state, start, end, left_jr_inv=True):
     shape = (3 * band + 1, 3 * m)
     # Assembled in C order (the blocks go along diagonals, i.e. rows), solved
     # in Fortran order; both buffers are reused over the steps of a solve.
-    ab = state.workspace("band", shape)
-    ab.fill(0.0)
+    # Every step writes the same entries, so the others stay zero.
+    ab = state.workspace("band", shape, zeros=True)
     state.write_blocks(ab, band, left_jr_inv)
     _write_end_rows(ab, band, state.qc.T, start, end)
     ab_f = state.workspace("band_f", shape[::-1]).T
-    ab_f[...] = ab
+    ab_f[band:] = ab[band:]  # rows 0..band-1: gbsv's fill-in space, need not be set
     return ab_f, band
 
 

@@ -90,8 +90,10 @@ def test_banded_system_and_residual_vector_match_reference(boundary, w0, w1):
     np.testing.assert_allclose(_residual_from_state(state, start, end), f, rtol=0, atol=2e-15)
     ref, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
     fast, band_fast = _banded_system_from_state(state, start, end)
-    assert band_fast == band
-    np.testing.assert_allclose(fast, ref, rtol=0, atol=1e-13)
+    assert band_fast == band and fast.flags.f_contiguous
+    # Rows 0..band-1 are LAPACK's fill-in space (not set on entry).
+    np.testing.assert_allclose(fast[band:], ref[band:], rtol=0, atol=1e-13)
+    assert np.all(ref[:band] == 0)
 
 
 def test_fortran_ordered_band_gets_the_same_entries():
