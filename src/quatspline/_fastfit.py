@@ -29,6 +29,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.lib.stride_tricks import as_strided
 
+from quatspline._fasteval import _sin_cos
+
 __all__ = ["Interpolation", "State", "link_vectors", "relative_angles", "step_controls"]
 
 # Same series thresholds as quatspline._quat and quatspline._so3poly.
@@ -86,22 +88,6 @@ def _log(x, y, z, w):
     fs = np.where(w < 0.0, -f, f)
     vx, vy, vz = x * fs, y * fs, z * fs
     return vx, vy, vz, vx * vx + vy * vy + vz * vz, f, aw
-
-
-def _sin_cos(y):
-    """``sin y`` and ``cos y`` for ``|y| <= pi / 2`` from one tangent of ``y / 2``.
-
-    ``sin y = 2 t / (1 + t^2)``, ``cos y = (1 - t^2) / (1 + t^2)``: within
-    2 ulp of ``np.sin`` and ``2.3e-16`` of ``np.cos`` there, and one ``np.tan``
-    costs about a quarter of ``np.sin`` plus ``np.cos`` here.
-    """
-    t = np.tan(0.5 * y)
-    t2 = t * t
-    inv = 1.0 / (1.0 + t2)
-    t *= 2.0 * inv
-    np.subtract(1.0, t2, out=t2)
-    t2 *= inv
-    return t, t2
 
 
 def _half_angle(theta, s):

@@ -147,3 +147,50 @@ def test_newton_history_matches_a_reference_newton_step():
     f1 = _residual_vector(q1, data, a, b, start, end)
     assert history[0] == pytest.approx(np.max(np.abs(f)), rel=1e-14)
     assert history[1] == pytest.approx(np.max(np.abs(f1)), rel=1e-6)
+
+
+def test_sin_cos_from_one_tangent():
+    from quatspline._fasteval import _sin_cos
+
+    y = np.linspace(-np.pi / 2, np.pi / 2, 100_001)
+    s, c = _sin_cos(y)
+    assert np.all(np.abs(s - np.sin(y)) <= 2 * np.spacing(np.abs(np.sin(y))) + 1e-300)
+    assert np.max(np.abs(c - np.cos(y))) <= 2.3e-16
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_fast_evaluation_matches_reference_kernel_on_odd_controls(kind):
+    # Any control points (large links, links below the series threshold, a zero
+    # link): the segment table and fast kernels against the reference kernel.
+    t, r = smooth_path(30, seed=9, step=0.3)
+    s = QuaternionBSpline(t, r, solver="newton")
+    s._set_controls(_controls(r.as_quat(), kind, 5))
+    tq = np.random.default_rng(1).uniform(t[0], t[-1], 3000)
+    for order in (0, 1):
+        ref = np.empty((tq.size, 4 if order == 0 else 3))
+        s._evaluate_generic(tq, order, "body", ref)
+        if order == 0:  # rounding of two formulations, links up to about 2.5 rad
+            assert np.max(_quat_angle(s(tq).as_quat(), ref)) < 4e-15
+        else:
+            np.testing.assert_allclose(s(tq, 1), ref, rtol=0, atol=1e-14)
+
+
+def test_segment_table_from_controls_equals_the_general_constructor():
+    from numpy.lib.stride_tricks import sliding_window_view
+
+    from quatspline._fasteval import SegmentTable
+
+    t, r = smooth_path(20, seed=10)
+    s = QuaternionBSpline(t, r, solver="newton")
+    q = s._controls
+    links = link_vectors(q)
+    general = SegmentTable(
+        t, s._coeffs, q[: t.size - 1], sliding_window_view(links, 3, axis=0).transpose(0, 2, 1)
+    )
+    fast = SegmentTable.from_controls(t, s._coeffs, q, links)
+    np.testing.assert_array_equal(fast._table, general._table)
+
+
+def _quat_angle(p, q):
+    rel = _quat.mul(_quat.conj(p), q)
+    return 2 * np.arctan2(np.linalg.norm(rel[:, :3], axis=1), np.abs(rel[:, 3]))
