@@ -1,0 +1,131 @@
+"""Timings of this project side by side with scipy (and numpy-quaternion's SQUAD).
+
+Skipped in the normal run (``--benchmark-skip`` in pyproject's addopts). Run with
+
+    pytest tests/benchmarks --benchmark-only
+    pytest tests/benchmarks --benchmark-only --benchmark-json=results/benchmarks/benchmarks.json
+
+(the second is what the pipeline's opt-in ``benchmarks`` target runs;
+:func:`quatspline.study.benchmarks.benchmarks_table` turns the JSON into
+``results/benchmarks.csv``). Each pytest-benchmark group is one task at one
+size, ``"<kind> n=<n>"``, so its table compares the methods measured in the
+same run; ``extra_info`` records ``kind``, ``method`` and ``n``:
+
+* ``evaluate``: orientations at ``n`` sorted query times on a curve through
+  1000 data rotations -- ``QuaternionBSpline.__call__``,
+  ``RotationSpline.__call__``, ``Slerp.__call__`` and ``quaternion.squad``
+  (numpy-quaternion; its call also builds the quadrangle points, which is its
+  API);
+* ``angular_velocity``: body-frame angular velocity, ``s(t, 1)`` against
+  ``RotationSpline(t, 1)``;
+* ``fit``: construction from ``n`` data rotations -- Newton and the paper's
+  fixed-point iteration (n <= 1000: it takes about 5 s at n = 1000) against
+  the ``RotationSpline`` constructor.
+
+Data everywhere: ``cases.smooth_path`` (a smooth rotation path, 0.15 rad
+between neighbours, non-uniform knot spacings up to a ratio of 3). No timing
+is asserted.
+"""
+
+import numpy as np
+import pytest
+from cases import smooth_path
+from scipy.spatial.transform import RotationSpline, Slerp
+
+from quatspline import QuaternionBSpline
+
+N_DATA = 1000  # data rotations of the curve evaluated
+N_QUERY = [10**3, 10**4, 10**5, 10**6]
+N_FIT = [33, 98, 1000, 10**4]
+N_FIT_FIXED_POINT = [33, 98, 1000]
+REFERENCE = "RotationSpline"
+
+
+def _label(benchmark, kind, method, n):
+    benchmark.group = f"{kind} n={n}"
+    benchmark.extra_info.update(kind=kind, method=method, n=n)
+
+
+@pytest.fixture(scope="module")
+def data():
+    return smooth_path(N_DATA)
+
+
+@pytest.fixture(scope="module")
+def queries(data):
+    t = data[0]
+    rng = np.random.default_rng(1)
+    return {n: np.sort(rng.uniform(t[0], t[-1], n)) for n in N_QUERY}
+
+
+@pytest.fixture(scope="module")
+def orientation(data):
+    """Evaluation callables ``f(tq)`` of each method, fitted to the same data."""
+    quaternion = pytest.importorskip("quaternion")  # numpy-quaternion (study extra)
+    from quatspline.study.peers import continuous_signs
+
+    t, r = data
+    ours = QuaternionBSpline(t, r, solver="newton")
+    scipy_spline = RotationSpline(t, r)
+    slerp = Slerp(t, r)
+    wxyz = continuous_signs(r.as_quat())[:, [3, 0, 1, 2]]
+    r_in = quaternion.from_float_array(wxyz)
+    return {
+        "QuaternionBSpline": ours,
+        REFERENCE: scipy_spline,
+        "Slerp": slerp,
+        "SQUAD": lambda tq: quaternion.squad(r_in, t, tq),
+    }
+
+
+@pytest.fixture(scope="module")
+def rate(data):
+    t, r = data
+    ours = QuaternionBSpline(t, r, solver="newton")
+    scipy_spline = RotationSpline(t, r)
+    return {
+        "QuaternionBSpline": lambda tq: ours(tq, 1),
+        REFERENCE: lambda tq: scipy_spline(tq, 1),
+    }
+
+
+@pytest.mark.parametrize("n", N_QUERY)
+@pytest.mark.parametrize("method", ["QuaternionBSpline", REFERENCE, "Slerp", "SQUAD"])
+def test_evaluate(benchmark, orientation, queries, method, n):
+    f, tq = orientation[method], queries[n]
+    f(tq)  # warm caches outside the timing
+    _label(benchmark, "evaluate", method, n)
+    out = benchmark(f, tq)
+    assert len(out) == n
+
+
+@pytest.mark.parametrize("n", N_QUERY)
+@pytest.mark.parametrize("method", ["QuaternionBSpline", REFERENCE])
+def test_angular_velocity(benchmark, rate, queries, method, n):
+    f, tq = rate[method], queries[n]
+    f(tq)
+    _label(benchmark, "angular_velocity", method, n)
+    out = benchmark(f, tq)
+    assert out.shape == (n, 3)
+
+
+FIT_CASES = [
+    *((m, n) for n in N_FIT for m in ("QuaternionBSpline newton", REFERENCE)),
+    *(("QuaternionBSpline fixed-point", n) for n in N_FIT_FIXED_POINT),
+]
+
+
+@pytest.mark.parametrize("method,n", FIT_CASES)
+def test_fit(benchmark, method, n):
+    t, r = smooth_path(n)
+    if method == REFERENCE:
+        fit = lambda: RotationSpline(t, r)  # noqa: E731
+    else:
+        solver = method.split()[-1]
+        fit = lambda: QuaternionBSpline(t, r, solver=solver)  # noqa: E731
+    _label(benchmark, "fit", method, n)
+    if method.endswith("fixed-point") and n >= 1000:
+        benchmark.pedantic(fit, rounds=3, iterations=1)  # about 5 s per fit
+    else:
+        fit()
+        benchmark(fit)
