@@ -41,7 +41,7 @@ convergence:
 robustness:
   steps_deg: [5, 15, 30, 45, 60, 90, 120, 150, 170, 178]
   spacing_ratios: [1, 2, 5, 10, 100]
-  n: 20
-  seeds: [0, 1, 2]
+  n: 12
+  seeds: [0, 1]
 
 claims: paper/claims.yaml

@@ -1,0 +1,158 @@
+"""Comparison of the study's outputs with committed baselines.
+
+Tables are compared row by row on key columns, with explicit tolerances:
+exact for counts and labels, ``rtol``/``atol`` for measured errors; columns
+that are measurements of wall time are skipped. Each difference is reported
+as a readable line naming the row (its key values) and the column. Figures
+are compared as images with matplotlib's RMS image comparison, which writes
+a diff image on failure.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["TABLES", "compare_tables", "compare_png", "baseline_files"]
+
+#: Per table (glob relative to results/): key columns, exactly compared columns,
+#: skipped columns. Everything else is compared with rtol/atol.
+TABLES = {
+    "summary.csv": {
+        "keys": ["geometry", "n", "variant", "boundary", "solver"],
+        "exact": ["sampling", "iterations", "converged"],
+        "skip": ["fit_seconds"],
+        # Rounding-level quantities: equal when both stay below the floor.
+        "floor": {
+            "residual_rad": 1e-13,
+            "datapoint_max_err": 1e-9,
+            "velocity_jump": 1e-10,
+            "acceleration_jump": 1e-10,
+        },
+    },
+    "claims.csv": {"keys": ["id"], "exact": ["check", "verdict"], "skip": ["detail", "quote"]},
+    "convergence_orders.csv": {"keys": ["method", "boundary"], "exact": [], "skip": []},
+    "solver_study.csv": {
+        "keys": ["geometry", "n", "variant"],
+        "exact": ["fixed_point_iterations", "newton_iterations"],
+        "skip": [],
+    },
+    "robustness.csv": {
+        "keys": ["step_deg", "spacing_ratio", "seed", "solver"],
+        "exact": ["status", "iterations"],
+        "skip": [],
+    },
+}
+# Figure data: compared on all columns (row order is deterministic).
+FIGURE_DATA_GLOB = "figures/*.csv"
+FIGURE_PNG_GLOB = "figures/*.png"
+
+
+def _label(row, keys):
+    return ", ".join(f"{k}={row[k]}" for k in keys)
+
+
+def compare_tables(
+    actual: pd.DataFrame,
+    baseline: pd.DataFrame,
+    keys=(),
+    exact=(),
+    skip=(),
+    floor=None,
+    rtol=1e-6,
+    atol=1e-15,
+    name="table",
+    limit=20,
+) -> list[str]:
+    """Differences between two tables, one readable line each (empty: equal).
+
+    Rows are matched on ``keys`` (or by position when there are none).
+    Numeric columns not in ``exact`` may differ by ``atol + rtol * |baseline|``;
+    NaN equals NaN; a column in ``floor`` (name -> value) also matches when
+    both values are at most that floor (round-off level quantities).
+    """
+    floor = floor or {}
+    out = []
+    keys = list(keys)
+    if set(actual.columns) != set(baseline.columns):
+        out.append(
+            f"{name}: columns differ: missing {sorted(set(baseline) - set(actual))}, "
+            f"new {sorted(set(actual) - set(baseline))}"
+        )
+    if keys:
+        a = actual.set_index(keys)
+        b = baseline.set_index(keys)
+        missing, new = b.index.difference(a.index), a.index.difference(b.index)
+        out += [
+            f"{name}: row missing: {dict(zip(keys, np.atleast_1d(k), strict=True))}"
+            for k in missing[:limit]
+        ]
+        out += [
+            f"{name}: new row: {dict(zip(keys, np.atleast_1d(k), strict=True))}"
+            for k in new[:limit]
+        ]
+        common = b.index.intersection(a.index, sort=False)
+        a, b = a.loc[common].reset_index(), b.loc[common].reset_index()
+    else:
+        if len(actual) != len(baseline):
+            return out + [f"{name}: {len(actual)} rows, baseline has {len(baseline)}"]
+        a, b = actual.reset_index(drop=True), baseline.reset_index(drop=True)
+    for col in b.columns:
+        if col in keys or col in skip or col not in a.columns:
+            continue
+        va, vb = a[col], b[col]
+        numeric = pd.api.types.is_numeric_dtype(vb) and pd.api.types.is_numeric_dtype(va)
+        if numeric and col not in exact:
+            x, y = va.to_numpy(float), vb.to_numpy(float)
+            ok = (np.abs(x - y) <= atol + rtol * np.abs(y)) | (np.isnan(x) & np.isnan(y))
+            if col in floor:
+                ok |= (np.abs(x) <= floor[col]) & (np.abs(y) <= floor[col])
+            bad = ~ok
+        else:
+            bad = ~((va.astype(str) == vb.astype(str)).to_numpy())
+        for i in np.flatnonzero(bad)[:limit]:
+            where = _label(b.iloc[i], keys) if keys else f"row {i}"
+            out.append(
+                f"{name}: [{where}] column {col!r}: {va.iloc[i]!r} != baseline {vb.iloc[i]!r}"
+            )
+    return out
+
+
+def compare_png(actual, baseline, tol: float) -> str | None:
+    """RMS comparison of two PNGs (``None`` when within ``tol``); writes ``*-failed-diff.png``."""
+    from matplotlib.testing.compare import compare_images
+
+    return compare_images(str(baseline), str(actual), tol=tol, in_decorator=False)
+
+
+def baseline_files(results: Path) -> list[Path]:
+    """The result files that have baselines, relative to ``results``."""
+    results = Path(results)
+    files = [Path(t) for t in TABLES if (results / t).exists()]
+    files += sorted(p.relative_to(results) for p in results.glob(FIGURE_DATA_GLOB))
+    files += sorted(p.relative_to(results) for p in results.glob(FIGURE_PNG_GLOB))
+    return files
+
+
+def update_baselines(results, baseline_dir) -> list[Path]:
+    """Copy the current results that have baselines into ``baseline_dir``."""
+    import shutil
+
+    results, baseline_dir = Path(results), Path(baseline_dir)
+    copied = []
+    for rel in baseline_files(results):
+        (baseline_dir / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(results / rel, baseline_dir / rel)
+        copied.append(baseline_dir / rel)
+    return copied
+
+
+if (
+    __name__ == "__main__"
+):  # python -m quatspline.study.regression results tests/regression/baseline
+    import sys
+
+    for path in update_baselines(*sys.argv[1:3]):
+        print(path)
