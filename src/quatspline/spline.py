@@ -83,12 +83,6 @@ class QuaternionBSpline:
         How the three knots beyond each end are placed
         (:func:`quatspline.basis.extend_knots`); "repeat" repeats the end
         spacing.
-    raise_on_failure : bool
-        If True (default), a solver that does not converge raises
-        :class:`~quatspline.ConvergenceError`. If False it warns
-        (``RuntimeWarning``), keeps the last iterate and sets
-        ``converged = False``; for studies of failure, never for production.
-
     Attributes
     ----------
     times : ndarray (n,)
@@ -103,6 +97,9 @@ class QuaternionBSpline:
     residual : float
         Max angle (rad) between the evaluated curve ``s(T_i)`` and ``Q_i``.
     converged : bool
+        True: a solver that does not reach ``tol`` raises
+        :class:`~quatspline.ConvergenceError` (with its iterations, residual
+        and history) instead of returning a curve.
 
     Notes
     -----
@@ -137,7 +134,6 @@ class QuaternionBSpline:
         max_iter: int | None = None,
         extrapolate: bool = False,
         knot_extension: str = "repeat",
-        raise_on_failure: bool = True,
     ):
         _validate.choice(boundary, BOUNDARIES, "boundary")
         _validate.choice(solver, SOLVERS, "solver")
