@@ -7,17 +7,24 @@ and ``_interpolation_blocks``, built from :mod:`quatspline._quat` and
 arranged for speed:
 
 * quaternions and vectors as separate 1-D arrays per component (no
-  ``np.stack`` on ``(n, 4)`` arrays), with the Hamilton products expanded;
-* one pass computes the links :math:`\Omega_c = \log(q_{c-1}^{-1} q_c)`, the
-  half-angle terms of :math:`\exp(a_i \Omega_i)` and :math:`\exp(b_i
-  \Omega_{i+1})` and the residuals :math:`r_i`; the Jacobian at the same
-  control points reuses all of it, so a Newton step costs one set of sines
-  and cosines (those of the residual evaluation);
+  ``np.stack`` on ``(n, 4)`` arrays), Hamilton products expanded with in-place
+  sums, scratch arrays reused over the steps of a solve;
+* one pass (:class:`State`) computes the links
+  :math:`\Omega_c = \log(q_{c-1}^{-1} q_c)`, the half-angle terms of
+  :math:`\exp(a_i \Omega_i)` and :math:`\exp(b_i \Omega_{i+1})` and the
+  residuals :math:`r_i`; the Jacobian at the same control points reuses all of
+  it, so a Newton step evaluates trigonometric functions only in the residual
+  (two tangents: :func:`quatspline._fasteval._sin_cos`);
 * the unit-scale functions of a link come from its quaternion without more
   trigonometry: for :math:`D = (v, w)`, :math:`w \ge 0`, and
   :math:`\Omega = f v`, :math:`\sin\theta/\theta = 2w/f`,
   :math:`(1 - \cos\theta)/\theta^2 = 2/f^2` and the :math:`K^2` coefficient of
-  :math:`J_r^{-1}` is :math:`(2 - w f)/(2\theta^2)`.
+  :math:`J_r^{-1}` is :math:`(2 - w f)/(2\theta^2)`;
+* the middle block of each row from the other two: moving every control point
+  by the same right perturbation ``x`` moves ``r_i`` by ``J_r^-1(r_i) x``, so
+  the three blocks of a row add up to ``J_r^-1(r_i)``;
+* optionally without that common left factor ``J_r^-1(r_i)`` of a row, which
+  does not change the Newton step (:meth:`State.blocks`).
 
 Quaternions are scalar-last ``(x, y, z, w)``; rotation vectors in rad; the
 perturbation of a control point is on the right, ``q_c <- q_c exp(x_c)``.

@@ -17,7 +17,10 @@ end (:mod:`quatspline.boundary`).
   touch three neighbouring control points); its interpolation rows are
   analytic (right Jacobians of SO(3)), its end rows come from the complex step
   on a window of control points, so it is exact to rounding and convergence is
-  quadratic. Each step is one banded solve, O(n).
+  quadratic. Each step is one banded solve, O(n). The functions here
+  (:func:`interpolation_residual`, :func:`_interpolation_blocks`,
+  :func:`_banded_system`) are the reference; :func:`newton` runs the same
+  equations through the column-wise kernels of :mod:`quatspline._fastfit`.
 """
 
 from __future__ import annotations

@@ -194,3 +194,24 @@ def test_segment_table_from_controls_equals_the_general_constructor():
 def _quat_angle(p, q):
     rel = _quat.mul(_quat.conj(p), q)
     return 2 * np.arctan2(np.linalg.norm(rel[:, :3], axis=1), np.abs(rel[:, 3]))
+
+
+@pytest.mark.parametrize("boundary,w0,w1", NEWTON_CASES)
+def test_rows_without_left_jr_inv_give_the_same_newton_step(boundary, w0, w1):
+    # J_r(r) r = r: scaling block row i by J_r(r_i) leaves the solution unchanged.
+    from scipy.linalg.lapack import dgbsv
+
+    t, data, coeffs, a, b = _problem(15, 11, 0.25)
+    h = np.diff(t)
+    q = _controls(data, "perturbed", 12)
+    tgt = (q[0], q[-1]) if boundary == "paper" else (w0, w1)
+    start = EndCondition(boundary, "start", coeffs, h, tgt[0])
+    end = EndCondition(boundary, "end", coeffs, h, tgt[1])
+    f = _residual_vector(q, data, a, b, start, end)
+    ref, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
+    dx_ref = dgbsv(band, band, ref, -f)[2]
+    state = _fastfit.Interpolation(data, a, b).state(q.T)
+    scaled, _ = _banded_system_from_state(state, start, end, left_jr_inv=False)
+    dx = dgbsv(band, band, scaled, -f)[2]
+    assert np.max(np.abs(f[3:-3])) > 1e-2  # far from the solution: J_r(r_i) is not I
+    np.testing.assert_allclose(dx, dx_ref, rtol=0, atol=1e-12 * np.max(np.abs(dx_ref)))
