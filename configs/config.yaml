@@ -37,6 +37,7 @@ peers: [scipy-rotationspline, scipy-slerp, squad, quat-cubic, rotvec-cubic-natur
 convergence:
   geometry: hmmwv_front
   n_points: [9, 17, 33, 49, 65, 98, 129, 257, 513]
+  samples: 5000      # ~10x the largest n, so the sampled max error is the true max
 
 robustness:
   steps_deg: [5, 15, 30, 45, 60, 90, 120, 150, 170, 178]

@@ -34,7 +34,7 @@ SMALL = dict(
     geometries=["hmmwv_front", "sedan"],
     n_points=[13, 33],
     truth_samples=120,
-    convergence={"geometry": "hmmwv_front", "n_points": [9, 17, 33]},
+    convergence={"geometry": "hmmwv_front", "n_points": [9, 17, 33], "samples": 400},
     robustness={"steps_deg": [10, 170], "spacing_ratios": [1, 10], "n": 8, "seeds": [0]},
 )
 

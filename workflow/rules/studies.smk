@@ -15,7 +15,7 @@ rule convergence:
     params:
         n_points=config["convergence"]["n_points"],
         travel_range=config["travel_range"],
-        n_samples=config["truth_samples"],
+        n_samples=config["convergence"]["samples"],
         interior=config["interior"],
     log:
         "logs/studies/convergence.log",

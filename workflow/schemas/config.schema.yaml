@@ -74,7 +74,8 @@ properties:
         type: array
         minItems: 3
         items: {type: integer, minimum: 5}
-    required: [geometry, n_points]
+      samples: {type: integer, minimum: 10}
+    required: [geometry, n_points, samples]
   robustness:
     type: object
     additionalProperties: false

@@ -9,13 +9,16 @@ with open(sm.log[0], "w") as sys.stderr:
     cases = [(g, int(n)) for g, n in sm.params.cases]
     extra = {
         "Convergence order (default geometry)": (
-            "Least-squares slope of -log(error) vs log(n); see results/convergence.csv.",
+            "Least-squares slope of -log(error) vs log(n) over the listed n; columns: theta_e "
+            "(max, interior), absolute error (whole range, interior, middle half = core). "
+            "Data: results/convergence.csv.",
             sm.input.orders),
         "Solver study: fixed-point (eq. 14) vs Newton": (
             "Iterations and measured contraction factor per sweep, boundary paper.",
             sm.input.solver_study),
         "Robustness of the solvers": (
-            "Synthetic paths with growing step angle and knot-spacing ratio; status per solver.",
+            "Synthetic smooth paths (wandering axis) with growing angle between successive data "
+            "points and growing knot-spacing ratio; per case results/robustness.csv.",
             sm.input.robustness),
     }
     report(sm.params.config, sm.input.summary, sm.input.claims,

@@ -11,7 +11,7 @@ import json
 import numpy as np
 import pandas as pd
 
-__all__ = ["markdown_table", "write_report"]
+__all__ = ["markdown_table", "write_report", "convergence_statement", "robustness_pivot"]
 
 _MARK = {"reproduced": "**reproduced**", "partly": "*partly*", "not": "not reproduced"}
 
@@ -196,3 +196,51 @@ def write_report(
     ]
     with open(path, "w", encoding="utf-8", newline="\n") as fh:
         fh.write("\n".join(out))
+
+
+def _order(orders, method, boundary, col):
+    r = orders[(orders.method == method) & (orders.boundary.fillna("none") == boundary)]
+    return float(r[col].iloc[0]) if len(r) else float("nan")
+
+
+def convergence_statement(orders: pd.DataFrame) -> str:
+    """Plain statement, from the fitted orders, of where the paper's method is faster/slower."""
+    q = orders[orders.method == "quatspline"]
+    peers = orders[orders.method != "quatspline"]
+
+    def listing(df, col):
+        return ", ".join(f"{m}{'' if b in ('none', '') or pd.isna(b) else f' ({b})'} "
+                         f"{v:.1f}" for m, b, v in zip(df.method, df.boundary, df[col],
+                                                       strict=True))
+
+    paper = _order(orders, "quatspline", "paper", "order_abs")
+    best_abs = q.order_abs.max()
+    best_core = q.order_core_abs.max()
+    cubic = peers[peers.method.isin(["quat-cubic", "rotvec-cubic-not-a-knot",
+                                     "scipy-rotationspline"])].order_core_abs
+    return (
+        f"Over the whole travel range (max absolute error) the paper's curve with its own end "
+        f"conditions converges at order {paper:.1f}; by end condition: "
+        f"{listing(q, 'order_abs')}. The peers: {listing(peers, 'order_abs')}. "
+        "On the whole range the end condition decides: the paper's eq. (17)/(19) (like the "
+        f"natural condition) costs {best_abs - paper:.1f} orders against the best end "
+        "condition of the same curve.\n\n"
+        f"Away from the ends (middle half of the travel range) every end condition of the "
+        f"paper's curve converges at about the same order ({listing(q, 'order_core_abs')}). "
+        f"The peers there: {listing(peers, 'order_core_abs')}; the C2 cubic ones (RotationSpline, "
+        f"cubic splines of the quaternion or rotation vector) reach "
+        f"{cubic.min():.1f}-{cubic.max():.1f}. The paper's method is therefore about "
+        f"{cubic.min() - best_core:.1f} order slower than the cubic peers in the interior. "
+        "The cause is the product form's non-commuting factors: on a path about a fixed axis "
+        "the same curve is fourth order and equals the rotation-vector spline "
+        "(tests/study/test_convergence.py::test_non_commuting_factors_cost_one_order)."
+    )
+
+
+def robustness_pivot(robustness: pd.DataFrame) -> pd.DataFrame:
+    """Fraction of seeds converged per (solver, spacing ratio) over the step angles (deg)."""
+    df = robustness.assign(ok=(robustness.status == "converged").astype(float))
+    p = df.pivot_table(index=["solver", "spacing_ratio"], columns="step_deg", values="ok",
+                       aggfunc="mean")
+    p.columns = [f"{c:g} deg" for c in p.columns]
+    return p.reset_index()

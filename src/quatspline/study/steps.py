@@ -230,7 +230,15 @@ def report(
     )
     verdicts = evaluate_claims(claims, evidence)
     write_csv(verdicts, out_claims_csv)
+    from quatspline.study.report import convergence_statement, robustness_pivot
+
     extra = {t: (intro, pd.read_csv(p)) for t, (intro, p) in (extra_tables or {}).items()}
+    for title, (intro, table) in list(extra.items()):
+        if "method" in table and "order_core_abs" in table:
+            extra[title] = (intro + "\n\n" + convergence_statement(table), table)
+        if "status" in table and "step_deg" in table:
+            extra[title] = (intro + " Fraction of seeds that converged (1 = all):",
+                            robustness_pivot(table))
     peers = summary[
         (summary.geometry == config["paper_geometry"])
         & (
