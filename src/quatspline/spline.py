@@ -83,6 +83,7 @@ class QuaternionBSpline:
         How the three knots beyond each end are placed
         (:func:`quatspline.basis.extend_knots`); "repeat" repeats the end
         spacing.
+
     Attributes
     ----------
     times : ndarray (n,)
