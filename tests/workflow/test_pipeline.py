@@ -124,3 +124,10 @@ def test_malformed_yaml_is_reported(tmp_path):
     proc = snakemake("--cores", "1", cwd=work, check=False)
     assert proc.returncode != 0
     assert "configs/config.yaml: malformed YAML at line 2" in proc.stdout + proc.stderr
+
+
+def test_html_report_has_the_figures_and_tables(small_run):
+    snakemake("--cores", "1", "--report", "results/report.html", cwd=small_run)
+    html = (small_run / "results/report.html").read_text(errors="replace")
+    for item in ("fig3_error.png", "fig4_error_zoom.png", "summary.csv", "claims.csv"):
+        assert item in html, item
