@@ -43,6 +43,7 @@ __all__ = ["SolveResult", "fixed_point", "newton", "interpolation_residual", "li
 MAX_LINK_ANGLE = np.pi - 1e-6
 _COMPLEX_STEP = 1e-30
 _STALL_WINDOW = 100  # fixed-point sweeps without 10% progress before giving up
+_DIVERGE_AFTER = 10  # sweeps after which a residual above the initial one is divergence
 
 
 @dataclass
@@ -127,7 +128,10 @@ def fixed_point(data, a, b, start, end, tol, max_iter):
                 residual=res,
                 history=history,
             )
-        if not np.isfinite(res) or res > 1e3 * max(history[0], 1e-300) and res > 1e-3:
+        # A converging sweep (even at contraction 0.99) is below the initial guess's
+        # residual after _DIVERGE_AFTER sweeps; one that is not has left it for good.
+        grown = sweep >= _DIVERGE_AFTER and res > history[0]
+        if not np.isfinite(res) or grown or (res > 1e3 * history[0] and res > 1e-3):
             raise ConvergenceError(
                 f"fixed-point iteration (eq. 14) diverged: residual {res:.3g} rad "
                 f"after {sweep} sweeps (initial {history[0]:.3g} rad)",
