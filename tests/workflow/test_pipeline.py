@@ -14,7 +14,7 @@ pytestmark = pytest.mark.pipeline
 
 
 def test_dry_run_of_the_default_config():
-    proc = snakemake("-n", "--cores", "2", cwd=REPO)
+    proc = snakemake("-n", "--forceall", "--cores", "2", cwd=REPO)
     assert "fit_case" in proc.stdout and "report" in proc.stdout
 
 

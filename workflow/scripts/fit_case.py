@@ -6,8 +6,15 @@ from quatspline.study.steps import fit_case
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as sys.stderr:
-    fit_case(sm.wildcards.geometry, int(sm.wildcards.n), sm.input.truth,
-             dict(zip(sm.params.samplings, sm.input.datapoints, strict=True)),
-             sm.params.grid, sm.params.tol, sm.params.max_iter, sm.params.interior,
-             sm.params.paper_method,
-             {k: sm.output[k] for k in ("summary", "errors", "controls", "diagnostics", "curve")})
+    fit_case(
+        sm.wildcards.geometry,
+        int(sm.wildcards.n),
+        sm.input.truth,
+        dict(zip(sm.params.samplings, sm.input.datapoints, strict=True)),
+        sm.params.grid,
+        sm.params.tol,
+        sm.params.max_iter,
+        sm.params.interior,
+        sm.params.paper_method,
+        {k: sm.output[k] for k in ("summary", "errors", "controls", "diagnostics", "curve")},
+    )

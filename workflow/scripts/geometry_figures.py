@@ -14,5 +14,8 @@ with open(sm.log[0], "w") as sys.stderr:
         dict(zip(ns, sm.input.errors, strict=True)),
         dict(zip(ns, sm.input.diagnostics, strict=True)),
         dict(zip(ns, sm.input.summaries, strict=True)),
-        sm.params.out_dir, sm.params.paper_method, sm.params.peers, int(sm.params.peer_n),
+        sm.params.out_dir,
+        sm.params.paper_method,
+        sm.params.peers,
+        int(sm.params.peer_n),
     )

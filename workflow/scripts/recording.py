@@ -6,5 +6,10 @@ from quatspline.study.steps import recording
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as sys.stderr:
-    recording(sm.input.geometry, sm.input.curve, sm.input.errors, sm.output[0],
-              f"quatspline {sm.wildcards.geometry} n={sm.wildcards.n}")
+    recording(
+        sm.input.geometry,
+        sm.input.curve,
+        sm.input.errors,
+        sm.output[0],
+        f"quatspline {sm.wildcards.geometry} n={sm.wildcards.n}",
+    )

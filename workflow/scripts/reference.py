@@ -7,6 +7,12 @@ from quatspline.study.steps import reference
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as sys.stderr:
     keys = [(s, n) for s in sm.params.samplings for n in sm.params.n_points]
-    reference(sm.input.geometry, sm.params.travel_range, sm.params.n_samples,
-              sm.params.n_points, sm.params.rtol, sm.output.truth,
-              dict(zip(keys, sm.output.datapoints, strict=True)))
+    reference(
+        sm.input.geometry,
+        sm.params.travel_range,
+        sm.params.n_samples,
+        sm.params.n_points,
+        sm.params.rtol,
+        sm.output.truth,
+        dict(zip(keys, sm.output.datapoints, strict=True)),
+    )

@@ -12,16 +12,26 @@ with open(sm.log[0], "w") as sys.stderr:
             "Least-squares slope of -log(error) vs log(n) over the listed n; columns: theta_e "
             "(max, interior), absolute error (whole range, interior, middle half = core). "
             "Data: results/convergence.csv.",
-            sm.input.orders),
+            sm.input.orders,
+        ),
         "Solver study: fixed-point (eq. 14) vs Newton": (
             "Iterations and measured contraction factor per sweep, boundary paper.",
-            sm.input.solver_study),
+            sm.input.solver_study,
+        ),
         "Robustness of the solvers": (
             "Synthetic smooth paths (wandering axis) with growing angle between successive data "
             "points and growing knot-spacing ratio; per case results/robustness.csv.",
-            sm.input.robustness),
+            sm.input.robustness,
+        ),
     }
-    report(sm.params.config, sm.input.summary, sm.input.claims,
-           dict(zip(cases, sm.input.errors, strict=True)),
-           dict(zip(cases, sm.input.datapoints, strict=True)), sm.input.environment,
-           sm.output.report, sm.output.claims, extra)
+    report(
+        sm.params.config,
+        sm.input.summary,
+        sm.input.claims,
+        dict(zip(cases, sm.input.errors, strict=True)),
+        dict(zip(cases, sm.input.datapoints, strict=True)),
+        sm.input.environment,
+        sm.output.report,
+        sm.output.claims,
+        extra,
+    )

@@ -209,15 +209,17 @@ def convergence_statement(orders: pd.DataFrame) -> str:
     peers = orders[orders.method != "quatspline"]
 
     def listing(df, col):
-        return ", ".join(f"{m}{'' if b in ('none', '') or pd.isna(b) else f' ({b})'} "
-                         f"{v:.1f}" for m, b, v in zip(df.method, df.boundary, df[col],
-                                                       strict=True))
+        return ", ".join(
+            f"{m}{'' if b in ('none', '') or pd.isna(b) else f' ({b})'} {v:.1f}"
+            for m, b, v in zip(df.method, df.boundary, df[col], strict=True)
+        )
 
     paper = _order(orders, "quatspline", "paper", "order_abs")
     best_abs = q.order_abs.max()
     best_core = q.order_core_abs.max()
-    cubic = peers[peers.method.isin(["quat-cubic", "rotvec-cubic-not-a-knot",
-                                     "scipy-rotationspline"])].order_core_abs
+    cubic = peers[
+        peers.method.isin(["quat-cubic", "rotvec-cubic-not-a-knot", "scipy-rotationspline"])
+    ].order_core_abs
     return (
         f"Over the whole travel range (max absolute error) the paper's curve with its own end "
         f"conditions converges at order {paper:.1f}; by end condition: "
@@ -240,7 +242,8 @@ def convergence_statement(orders: pd.DataFrame) -> str:
 def robustness_pivot(robustness: pd.DataFrame) -> pd.DataFrame:
     """Fraction of seeds converged per (solver, spacing ratio) over the step angles (deg)."""
     df = robustness.assign(ok=(robustness.status == "converged").astype(float))
-    p = df.pivot_table(index=["solver", "spacing_ratio"], columns="step_deg", values="ok",
-                       aggfunc="mean")
+    p = df.pivot_table(
+        index=["solver", "spacing_ratio"], columns="step_deg", values="ok", aggfunc="mean"
+    )
     p.columns = [f"{c:g} deg" for c in p.columns]
     return p.reset_index()

@@ -237,8 +237,10 @@ def report(
         if "method" in table and "order_core_abs" in table:
             extra[title] = (intro + "\n\n" + convergence_statement(table), table)
         if "status" in table and "step_deg" in table:
-            extra[title] = (intro + " Fraction of seeds that converged (1 = all):",
-                            robustness_pivot(table))
+            extra[title] = (
+                intro + " Fraction of seeds that converged (1 = all):",
+                robustness_pivot(table),
+            )
     peers = summary[
         (summary.geometry == config["paper_geometry"])
         & (

@@ -1,0 +1,120 @@
+"""The pipeline's outputs in results/ against the committed baselines.
+
+Run after `snakemake --cores 2`. Without results/ these tests skip, unless
+QUATSPLINE_REQUIRE_RESULTS=1 (set by .ci/run), where they fail. Regenerate
+the baselines after an intended change with
+`python -m quatspline.study.regression results tests/regression/baseline`.
+"""
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from quatspline.study.recording import read_orientations
+from quatspline.study.regression import TABLES, compare_png, compare_tables
+
+pytestmark = pytest.mark.regression
+REPO = Path(__file__).resolve().parents[2]
+RESULTS = REPO / "results"
+BASELINE = Path(__file__).parent / "baseline"
+# RMS difference (0-255 grey levels) allowed between rendered and baseline PNGs:
+# rendering is deterministic on the pinned matplotlib (bundled FreeType), so any
+# real change to a curve, label or axis exceeds it while 1.0 absorbs antialiasing
+# noise of a different CPU.
+IMAGE_RMS_TOL = 1.0
+
+
+@pytest.fixture(scope="module")
+def results():
+    if not (RESULTS / "summary.csv").is_file():
+        if os.environ.get("QUATSPLINE_REQUIRE_RESULTS") == "1":
+            pytest.fail("results/ is missing: run `snakemake --cores 2` first")
+        pytest.skip("results/ is missing: run `snakemake --cores 2` first")
+    return RESULTS
+
+
+def _figure_files(ext):
+    return sorted(p.name for p in (BASELINE / "figures").glob(f"*.{ext}"))
+
+
+@pytest.mark.parametrize("table", [t for t in TABLES if (BASELINE / t).exists()])
+def test_table_matches_baseline(results, table):
+    spec = TABLES[table]
+    diffs = compare_tables(
+        pd.read_csv(results / table),
+        pd.read_csv(BASELINE / table),
+        spec["keys"],
+        spec["exact"],
+        spec["skip"],
+        spec.get("floor"),
+        name=table,
+    )
+    assert not diffs, "\n".join(diffs)
+
+
+@pytest.mark.parametrize("name", _figure_files("csv"))
+def test_figure_data_matches_baseline(results, name):
+    diffs = compare_tables(
+        pd.read_csv(results / "figures" / name),
+        pd.read_csv(BASELINE / "figures" / name),
+        name=f"figures/{name}",
+        rtol=1e-6,
+        atol=1e-14,
+    )
+    assert not diffs, "\n".join(diffs)
+
+
+@pytest.mark.parametrize("name", _figure_files("png"))
+def test_figure_matches_baseline_image(results, name):
+    err = compare_png(results / "figures" / name, BASELINE / "figures" / name, IMAGE_RMS_TOL)
+    assert err is None, err
+
+
+def test_every_recording_holds_the_truth(results):
+    rrds = sorted((results / "rerun").glob("*.rrd"))
+    assert rrds
+    for rrd in rrds:
+        geometry = rrd.stem.rsplit("_n", 1)[0]
+        truth = pd.read_csv(results / "truth" / f"{geometry}.csv")
+        t, q = read_orientations(rrd)
+        np.testing.assert_array_equal(t, np.round(truth.travel_mm * 1000).astype(int))
+        # Stored as float32: unit-quaternion components agree to float32 rounding.
+        np.testing.assert_allclose(
+            q, truth[["qx", "qy", "qz", "qw"]], atol=1.2e-7, err_msg=rrd.name
+        )
+
+
+def test_comparison_reports_a_perturbed_summary():
+    base = pd.read_csv(BASELINE / "summary.csv")
+    spec = TABLES["summary.csv"]
+    assert not compare_tables(
+        base.copy(), base, spec["keys"], spec["exact"], spec["skip"], spec.get("floor")
+    )
+    bad = base.copy()
+    i = int(np.flatnonzero((bad.variant == "nonuniform") & (bad.boundary == "natural"))[0])
+    bad.loc[i, "interior_max_err"] *= 1.001
+    bad.loc[i + 1, "iterations"] += 1
+    diffs = compare_tables(
+        bad, base, spec["keys"], spec["exact"], spec["skip"], spec.get("floor"), name="summary.csv"
+    )
+    assert len(diffs) == 2
+    assert "variant=nonuniform, boundary=natural" in diffs[0]
+    assert "'interior_max_err'" in diffs[0] and "'iterations'" in diffs[1]
+    dropped = compare_tables(base.iloc[1:], base, spec["keys"], name="summary.csv")
+    assert any("row missing" in d for d in dropped)
+
+
+def test_comparison_reports_a_perturbed_image(tmp_path):
+    import matplotlib.image as mpimg
+
+    name = _figure_files("png")[0]
+    img = mpimg.imread(BASELINE / "figures" / name)
+    img[40:60, :, :3] = 0.0  # a black band across the figure
+    changed = tmp_path / name
+    mpimg.imsave(changed, img)
+    err = compare_png(changed, BASELINE / "figures" / name, IMAGE_RMS_TOL)
+    assert err is not None and "RMS" in err
+    assert any(p.name.endswith("-failed-diff.png") for p in tmp_path.iterdir())
