@@ -36,7 +36,9 @@ def check_config(config: dict, base: str | Path = ".") -> None:
     Checks: geometry files exist and load; ``paper_geometry`` and
     ``convergence.geometry`` are listed geometries; the travel range is
     ordered and reachable by every geometry; ``not-a-knot`` has n >= 4;
-    the interior definition leaves data points for every n.
+    the interior definition leaves data points for every n. The paper method
+    need not be in the grid (a run of one variant through a ``results/fits/``
+    target); the figure and report steps say so if they need it.
     """
     from quatspline.suspension import DoubleWishbone, load_geometry
 
@@ -80,8 +82,3 @@ def check_config(config: dict, base: str | Path = ".") -> None:
             f"config key 'interior': first={first}, last_from_end={last} leaves no interior for "
             f"n = {min(config['n_points'])}"
         )
-    pm = config["paper_method"]
-    if pm["variant"] not in config["variants"] or pm["boundary"] not in config["boundaries"]:
-        raise ValueError("config key 'paper_method': its variant and boundary must be in the grid")
-    if pm["solver"] not in config["solvers"]:
-        raise ValueError("config key 'paper_method': its solver must be in 'solvers'")

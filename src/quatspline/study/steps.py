@@ -149,6 +149,11 @@ def geometry_figures(
         & (summ.boundary == pm["boundary"])
         & (summ.solver == pm["solver"])
     ]
+    if sel.empty:
+        raise ValueError(
+            f"config key 'paper_method': {pm} is not in the grid (variants, boundaries, "
+            "solvers); the figures need it. Add it, or run only results/fits/ targets."
+        )
     figures.fig3_error(
         errors,
         travel,
