@@ -131,3 +131,20 @@ def test_html_report_has_the_figures_and_tables(small_run):
     html = (small_run / "results/report.html").read_text(errors="replace")
     for item in ("fig3_error.png", "fig4_error_zoom.png", "summary.csv", "claims.csv"):
         assert item in html, item
+
+
+def test_one_variant_alone_through_a_target(tmp_path):
+    work = make_workdir(
+        tmp_path,
+        variants=["uniform-index"],
+        boundaries=["not-a-knot"],
+        solvers=["newton"],
+        peers=[],
+        n_points=[13],
+    )
+    snakemake("--cores", "1", "results/fits/hmmwv_front/n13/summary.csv", cwd=work)
+    s = pd.read_csv(work / "results/fits/hmmwv_front/n13/summary.csv")
+    assert s[["variant", "boundary", "solver"]].values.tolist() == [
+        ["uniform-index", "not-a-knot", "newton"]
+    ]
+    assert bool(s.converged.iloc[0])
