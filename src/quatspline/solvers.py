@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg.lapack import dgbsv
 
-from quatspline import _fastfit, _quat
+from quatspline import _fastfit, _quat, _sweep
 from quatspline._so3poly import LinkFunctions
 from quatspline.boundary import EndCondition
 from quatspline.errors import ConvergenceError
@@ -102,18 +102,16 @@ def fixed_point(data, a, b, start, end, tol, max_iter):
     sweeps; the history holds the max residual angle after each sweep
     (index 0: the initial guess ``q_i = Q_i``).
     """
-    n = data.shape[0]
     q = np.concatenate([start[None], data, end[None]])
     history = [_max_angle(interpolation_residual(q, data, a, b))]
-    inv_a = 1.0 / a
+    q_list = [tuple(r) for r in q.tolist()]
+    data_list = [tuple(r) for r in data.tolist()]
+    a_list, b_list = a.tolist(), b.tolist()
     for sweep in range(1, max_iter + 1):
         if history[-1] <= tol:
             return SolveResult(q, sweep - 1, history)
-        for i in range(n):
-            c = i + 1  # array position of q_i
-            step_next = _quat.log(_quat.mul(_quat.conj(q[c]), q[c + 1]))
-            x = _quat.mul(_quat.mul(_quat.conj(q[c - 1]), data[i]), _quat.exp(step_next, -b[i]))
-            q[c] = _quat.mul(q[c - 1], _quat.exp(_quat.log(x), inv_a[i]))
+        _sweep.sweep(q_list, data_list, a_list, b_list)
+        q = np.array(q_list)
         links = link_vectors(q)
         res = _max_angle(interpolation_residual(q, data, a, b))
         history.append(res)

@@ -1,0 +1,31 @@
+import numpy as np
+from cases import smooth_path
+from hypothesis import given
+from hypothesis import strategies as st
+
+from quatspline import _quat, _sweep
+from quatspline.basis import cumulative_basis, extend_knots, interpolation_weights
+
+
+def _reference_sweep(q, data, a, b):
+    # The same update on numpy arrays with the differentiable reference kernels.
+    q = q.copy()
+    for i in range(data.shape[0]):
+        c = i + 1
+        step = _quat.log(_quat.mul(_quat.conj(q[c]), q[c + 1]))
+        x = _quat.mul(_quat.mul(_quat.conj(q[c - 1]), data[i]), _quat.exp(step, -b[i]))
+        q[c] = _quat.mul(q[c - 1], _quat.exp(_quat.log(x), 1.0 / a[i]))
+    return q
+
+
+@given(n=st.integers(3, 25), seed=st.integers(0, 1000), step=st.floats(1e-5, 0.5))
+def test_scalar_sweep_equals_the_array_reference(n, seed, step):
+    t, r = smooth_path(n, seed=seed, step=step)
+    data = r.as_quat() * np.where(np.arange(n) % 3 == 1, -1.0, 1.0)[:, None]  # sign flips
+    a, b = interpolation_weights(cumulative_basis(extend_knots(t)))
+    q = np.concatenate([data[:1], data, data[-1:]])
+    ref = _reference_sweep(q, data, a, b)
+    mine = [tuple(x) for x in q.tolist()]
+    _sweep.sweep(mine, [tuple(x) for x in data.tolist()], a.tolist(), b.tolist())
+    # Same operations in a different order: equal to a few ulps of O(1) components.
+    np.testing.assert_allclose(np.array(mine), ref, rtol=0, atol=1e-14)
