@@ -94,6 +94,8 @@ def write_report(
             )
         ),
         "",
+        _end_condition_note(s_geo, pm),
+        "",
         f"## The paper's method on {geo}",
         "",
         f"Variant `{pm['variant']}`, boundary `{pm['boundary']}`, solver `{pm['solver']}`.",
@@ -247,3 +249,24 @@ def robustness_pivot(robustness: pd.DataFrame) -> pd.DataFrame:
     )
     p.columns = [f"{c:g} deg" for c in p.columns]
     return p.reset_index()
+
+
+def _end_condition_note(s_geo: pd.DataFrame, pm: dict) -> str:
+    """What the end conditions do to the interior level, from the summary rows."""
+    nu = s_geo[(s_geo.variant == pm["variant"]) & (s_geo.solver == "newton")]
+    if nu.empty:
+        return ""
+    n = int(nu.n.min())
+    at = nu[nu.n == n].set_index("boundary").interior_max_err
+    if "paper" not in at or len(at) < 2:
+        return ""
+    best = at.drop("paper").idxmin()
+    return (
+        f"What sets the interior level: at n = {n} the interior max theta_e is "
+        f"{at['paper']:.2e} with the paper's end conditions and {at[best]:.2e} with "
+        f"`{best}` ({at['paper'] / at[best]:.0f}x lower), on the same knots and data. The "
+        "paper's interior (beyond the first and last k = 4 points) still carries the error "
+        "of its end conditions, decaying away from the ends (figure `boundary_conditions`); "
+        "that is why the error is not constant inside the interval and why it falls only "
+        "slowly with n."
+    )
