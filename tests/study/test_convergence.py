@@ -14,11 +14,8 @@ from quatspline.study.convergence import (
     convergence_orders,
     convergence_table,
     figure_convergence,
-    figure_peers,
-    peer_errors,
 )
 from quatspline.study.methods import fit_method
-from quatspline.study.peers import PEERS
 from quatspline.suspension import DoubleWishbone, load_geometry
 
 CONFIG = Path(__file__).resolve().parents[2] / "configs" / "suspension" / "hmmwv_front.yaml"
@@ -126,15 +123,7 @@ def test_orders_exact_power_law_and_floor():
     assert o.n_fit == "33,65,129,257"
 
 
-def test_peer_errors_and_figures(model, small, tmp_path):
-    pe = peer_errors(model, n=17, n_samples=201)
-    assert list(pe.columns) == ["method", "travel_mm", "theta_e"]
-    assert list(pe.method.unique()) == ["quatspline", *PEERS]
-    assert np.all(pe.theta_e >= 0) and pe.theta_e.max() < 0.1
-    # the first and last samples are data points
-    ends = pe[pe.travel_mm.isin([-80.0, 80.0])]
-    assert ends.theta_e.max() < 1e-9
-    for fn, df, stem in ((figure_peers, pe, "peers"), (figure_convergence, small, "conv")):
-        files = fn(df, tmp_path / stem)
-        assert [p.suffix for p in files] == [".png", ".pdf", ".csv"]
-        assert all(p.stat().st_size > 0 for p in files)
+def test_convergence_figure(small, tmp_path):
+    files = figure_convergence(small, tmp_path / "conv")
+    assert [p.suffix for p in files] == [".png", ".pdf", ".csv"]
+    assert all(p.stat().st_size > 0 for p in files)

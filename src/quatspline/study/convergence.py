@@ -47,9 +47,7 @@ __all__ = [
     "data_travel",
     "convergence_table",
     "convergence_orders",
-    "peer_errors",
     "figure_convergence",
-    "figure_peers",
 ]
 
 DEFAULT_NS = (9, 17, 33, 49, 65, 98, 129, 257, 513)
@@ -242,39 +240,6 @@ def convergence_orders(
     return out
 
 
-def peer_errors(
-    model,
-    n: int = 33,
-    travel_range=(-80.0, 80.0),
-    n_samples: int = 500,
-    sampling: str = "constant-angle",
-    methods=((QUATSPLINE, "paper"), *PEERS),
-) -> pd.DataFrame:
-    """Theta_e along travel for the paper's curve and each peer on one table.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Long format, columns ``method, travel_mm, theta_e``; ``method`` is
-        ``"quatspline"`` (paper end conditions) or the peer name.
-    """
-    lo, hi = (float(x) for x in travel_range)
-    samples = np.linspace(lo, hi, n_samples)
-    truth = model.pose(samples).rotation
-    travel = data_travel(model, n, (lo, hi), sampling)
-    data = model.pose(travel).rotation
-    spacing = mean_spacing_angle(data)
-    parts = []
-    for method, boundary in _method_pairs(methods):
-        f = _fit(model, method, boundary, travel, data)
-        err = angle_between(truth, f(samples)) / spacing
-        parts.append(pd.DataFrame({"method": method, "travel_mm": samples, "theta_e": err}))
-    df = pd.concat(parts, ignore_index=True)
-    df.attrs.update({"n": n, "sampling": sampling, "data_travel_mm": travel.tolist()})
-    return df
-
-
-# ---------------------------------------------------------------- figures
 _PEER_STYLE = {
     "scipy-rotationspline": ("#d62728", "s", "-"),
     "scipy-slerp": ("#000000", "v", ":"),
@@ -345,38 +310,3 @@ def figure_convergence(df: pd.DataFrame, stem):
         ax.minorticks_off()
         ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
         return save_figure(fig, stem, df)
-
-
-def figure_peers(errors_df: pd.DataFrame, stem):
-    """Theta_e versus travel (log y) of the paper's curve and each peer.
-
-    ``errors_df`` is long format ``method, travel_mm, theta_e`` (from
-    :func:`peer_errors`). Exact zeros (samples on data points) are not drawn
-    on the log axis. Saved with :func:`~quatspline.study.plotting.save_figure`.
-    """
-    n = errors_df.attrs.get("n")
-    with style():
-        fig, ax = plt.subplots(figsize=(7.6, 4.4), layout="constrained")
-        for method, g in errors_df.groupby("method", sort=False):
-            color, _, ls = _style_of(method, "paper")
-            y = g["theta_e"].to_numpy(dtype=float)
-            y = np.where(y > 0.0, y, np.nan)
-            label = _label(method, "paper") if method == QUATSPLINE else method
-            # quat-cubic and rotvec-cubic-not-a-knot nearly coincide: draw the
-            # former wide and pale underneath so that both stay visible
-            wide = method == "quat-cubic"
-            ax.semilogy(
-                g["travel_mm"],
-                y,
-                color=color,
-                linestyle="-" if wide else ls,
-                lw=3.0 if wide else 1.0,
-                alpha=0.45 if wide else 1.0,
-                zorder=1 if wide else 2,
-                label=label,
-            )
-        ax.set_xlabel("wheel travel [mm]")
-        ax.set_ylabel(r"$\theta_e$ (angle error / mean data spacing angle)")
-        ax.set_title(r"Interpolation error $\theta_e$" + (f", n = {n}" if n else ""))
-        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
-        return save_figure(fig, stem, errors_df)

@@ -115,67 +115,53 @@ def fig3_error(
         return save_figure(fig, stem, data)
 
 
-def boundary_conditions(errors: dict, stem, geometry: str, variant="nonuniform", solver="newton"):
-    """theta_e vs travel per boundary condition (log scale), one panel per n."""
+def _panels_per_n(errors: dict, where: dict, by: str, values, stem, legend: str, title: str):
+    """theta_e vs travel (log), one panel per n, one line per value of column ``by``."""
     ns = sorted(errors)
-    data = _stack(
-        {
-            n: _select(errors[n], variant=variant, solver=solver)[
-                ["boundary", "travel_mm", "theta_e"]
-            ]
-            for n in ns
-        },
-        "n",
-    )
-    data = data[["n", "boundary", "travel_mm", "theta_e"]]
+    data = _stack({n: _select(errors[n], **where)[[by, "travel_mm", "theta_e"]] for n in ns}, "n")
+    data = data[data[by].isin(list(values))][["n", by, "travel_mm", "theta_e"]]
     with style():
         fig, axes = plt.subplots(
             1, len(ns), figsize=(3.2 * len(ns), 3.6), sharey=True, squeeze=False
         )
         for ax, n in zip(axes[0], ns, strict=True):
-            for b in _BOUNDARIES:
-                g = data[(data.n == n) & (data.boundary == b)]
-                if len(g):
-                    ax.semilogy(g.travel_mm, np.maximum(g.theta_e, _FLOOR), label=b)
-            ax.set_title(f"n = {n}")
-            ax.set_xlabel("wheel travel (mm)")
-        axes[0, 0].set_ylabel(r"relative error $\theta_e$")
-        axes[0, -1].legend(title="boundary")
-        fig.suptitle(f"End conditions ({geometry}; {variant}, {solver})")
-        fig.tight_layout()
-        return save_figure(fig, stem, data)
-
-
-def knots(errors: dict, stem, geometry: str, boundary="paper", solver="newton"):
-    """Non-uniform vs uniform knots: theta_e vs travel (log), one panel per n."""
-    ns = sorted(errors)
-    data = _stack(
-        {
-            n: _select(errors[n], boundary=boundary, solver=solver)[
-                ["variant", "travel_mm", "theta_e"]
-            ]
-            for n in ns
-        },
-        "n",
-    )
-    data = data[data.variant.isin(["nonuniform", "uniform-travel", "uniform-index"])]
-    data = data[["n", "variant", "travel_mm", "theta_e"]]
-    with style():
-        fig, axes = plt.subplots(
-            1, len(ns), figsize=(3.2 * len(ns), 3.6), sharey=True, squeeze=False
-        )
-        for ax, n in zip(axes[0], ns, strict=True):
-            for v in ("nonuniform", "uniform-travel", "uniform-index"):
-                g = data[(data.n == n) & (data.variant == v)]
+            for v in values:
+                g = data[(data.n == n) & (data[by] == v)]
                 if len(g):
                     ax.semilogy(g.travel_mm, np.maximum(g.theta_e, _FLOOR), label=v)
             ax.set_title(f"n = {n}")
             ax.set_xlabel("wheel travel (mm)")
         axes[0, 0].set_ylabel(r"relative error $\theta_e$")
-        axes[0, -1].legend(title="knots")
-        fig.suptitle(f"Knot vectors ({geometry}; boundary {boundary}, {solver})")
+        axes[0, -1].legend(title=legend)
+        fig.suptitle(title)
         fig.tight_layout()
         return save_figure(fig, stem, data)
+
+
+def boundary_conditions(errors: dict, stem, geometry: str, variant="nonuniform", solver="newton"):
+    """theta_e vs travel per boundary condition (log scale), one panel per n."""
+    return _panels_per_n(
+        errors,
+        {"variant": variant, "solver": solver},
+        "boundary",
+        _BOUNDARIES,
+        stem,
+        "boundary",
+        f"End conditions ({geometry}; {variant}, {solver})",
+    )
+
+
+def knots(errors: dict, stem, geometry: str, boundary="paper", solver="newton"):
+    """Non-uniform vs uniform knots: theta_e vs travel (log), one panel per n."""
+    return _panels_per_n(
+        errors,
+        {"boundary": boundary, "solver": solver},
+        "variant",
+        ("nonuniform", "uniform-travel", "uniform-index"),
+        stem,
+        "knots",
+        f"Knot vectors ({geometry}; boundary {boundary}, {solver})",
+    )
 
 
 def solver_convergence(

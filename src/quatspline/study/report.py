@@ -61,6 +61,7 @@ def write_report(
     geo = config["paper_geometry"]
     lo, hi = config["travel_range"]
     s_geo = summary[summary.geometry == geo]
+    nu_newton = s_geo[(s_geo.variant == "nonuniform") & (s_geo.solver == "newton")]
     counts = claims.verdict.value_counts()
     out = [
         "# Reproduction report",
@@ -129,25 +130,11 @@ def write_report(
         "",
         f"## End conditions ({geo}, nonuniform knots, Newton): interior max theta_e",
         "",
-        markdown_table(
-            _pivot(
-                s_geo[(s_geo.variant == "nonuniform") & (s_geo.solver == "newton")],
-                "n",
-                "boundary",
-                "interior_max_err",
-            )
-        ),
+        markdown_table(_pivot(nu_newton, "n", "boundary", "interior_max_err")),
         "",
         "Whole-range max theta_e:",
         "",
-        markdown_table(
-            _pivot(
-                s_geo[(s_geo.variant == "nonuniform") & (s_geo.solver == "newton")],
-                "n",
-                "boundary",
-                "max_err",
-            )
-        ),
+        markdown_table(_pivot(nu_newton, "n", "boundary", "max_err")),
         "",
         f"## Knot vectors ({geo}, boundary paper, Newton): interior max theta_e",
         "",
