@@ -118,3 +118,12 @@ def test_comparison_reports_a_perturbed_image(tmp_path):
     err = compare_png(changed, BASELINE / "figures" / name, IMAGE_RMS_TOL)
     assert err is not None and "RMS" in err
     assert any(p.name.endswith("-failed-diff.png") for p in tmp_path.iterdir())
+
+
+def test_timing_outputs_never_become_baselines(tmp_path):
+    from quatspline.study.regression import baseline_files
+
+    (tmp_path / "figures").mkdir()
+    for name in ("benchmarks.csv", "benchmarks.png", "fig3_error.csv", "fig3_error.png"):
+        (tmp_path / "figures" / name).write_text("x")
+    assert [p.name for p in baseline_files(tmp_path)] == ["fig3_error.csv", "fig3_error.png"]

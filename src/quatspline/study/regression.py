@@ -48,6 +48,8 @@ TABLES = {
 # Figure data: compared on all columns (row order is deterministic).
 FIGURE_DATA_GLOB = "figures/*.csv"
 FIGURE_PNG_GLOB = "figures/*.png"
+# Opt-in outputs made of timings (snakemake benchmarks): never baselines.
+UNREPRODUCIBLE = ("benchmarks",)
 
 
 def _label(row, keys):
@@ -131,8 +133,12 @@ def baseline_files(results: Path) -> list[Path]:
     """The result files that have baselines, relative to ``results``."""
     results = Path(results)
     files = [Path(t) for t in TABLES if (results / t).exists()]
-    files += sorted(p.relative_to(results) for p in results.glob(FIGURE_DATA_GLOB))
-    files += sorted(p.relative_to(results) for p in results.glob(FIGURE_PNG_GLOB))
+    for pattern in (FIGURE_DATA_GLOB, FIGURE_PNG_GLOB):
+        files += sorted(
+            p.relative_to(results)
+            for p in results.glob(pattern)
+            if not p.name.startswith(UNREPRODUCIBLE)
+        )
     return files
 
 
