@@ -88,9 +88,3 @@ class LinkFunctions:
         m[:, 1, 2] -= c1 * x
         m[:, 2, 1] += c1 * x
         return m
-
-    def take(self, sl):
-        """The functions of a slice of the links."""
-        out = object.__new__(LinkFunctions)
-        out.links, out.t2, out.outer = self.links[sl], self.t2[sl], self.outer[sl]
-        return out
