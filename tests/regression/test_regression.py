@@ -79,6 +79,9 @@ def test_every_recording_holds_the_truth(results):
     for rrd in rrds:
         geometry = rrd.stem.rsplit("_n", 1)[0]
         truth = pd.read_csv(results / "truth" / f"{geometry}.csv")
+        from rerun.chunk import RrdReader
+
+        assert RrdReader(rrd).blueprints(), f"{rrd.name}: no default blueprint"
         t, q = read_orientations(rrd)
         np.testing.assert_array_equal(t, np.round(truth.travel_mm * 1000).astype(int))
         # Stored as float32: unit-quaternion components agree to float32 rounding.
