@@ -33,6 +33,17 @@ def cross3(a, b):
     return np.stack([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx], axis=-1)
 
 
+def continuous_signs(quat_xyzw):
+    """Copy of scalar-last quaternions flipped so that ``q_i . q_{i-1} >= 0``.
+
+    The first quaternion keeps its sign; the rotations are unchanged.
+    """
+    q = np.array(quat_xyzw, dtype=float)
+    flips = np.cumsum(np.sum(q[1:] * q[:-1], axis=1) < 0.0) % 2
+    q[1:][flips == 1] *= -1.0
+    return q
+
+
 def mul(p, q):
     """Hamilton product ``p q`` of scalar-last quaternions."""
     px, py, pz, pw = p[..., 0], p[..., 1], p[..., 2], p[..., 3]

@@ -198,12 +198,8 @@ class QuaternionBSpline:
     def _set_controls(self, controls: np.ndarray) -> None:
         # Continuous signs (q_c . q_{c-1} >= 0) for readable control points.
         q = np.array(controls, dtype=float)
-        x, y, z, w = q.T
-        dots = x[1:] * x[:-1] + y[1:] * y[:-1] + z[1:] * z[:-1] + w[1:] * w[:-1]
-        flips = np.cumsum(dots < 0) % 2
-        sign = np.ones(q.shape[0])
-        sign[1:][flips == 1] = -1.0
-        q *= (sign / np.sqrt(x * x + y * y + z * z + w * w))[:, None]
+        q = _quat.continuous_signs(q)
+        q /= np.sqrt(np.sum(q * q, axis=1))[:, None]
         self._controls = q
         links = _fastfit.link_vectors(q)
         nseg = self._h.size

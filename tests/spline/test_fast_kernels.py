@@ -5,7 +5,7 @@ import pytest
 from cases import smooth_path
 from scipy.spatial.transform import Rotation
 
-from quatspline import ConvergenceError, QuaternionBSpline, _fastfit, _quat
+from quatspline import ConvergenceError, QuaternionBSpline, _fastfit, _quat, rotation_angle
 from quatspline.basis import cumulative_basis, extend_knots, interpolation_weights
 from quatspline.boundary import EndCondition
 from quatspline.solvers import (
@@ -77,14 +77,20 @@ NEWTON_CASES = [
 ]
 
 
+def _end_conditions(boundary, w0, w1, q, coeffs, h):
+    tgt = (q[0], q[-1]) if boundary == "paper" else (w0, w1)
+    return (
+        EndCondition(boundary, side, coeffs, h, x)
+        for side, x in zip(("start", "end"), tgt, strict=True)
+    )
+
+
 @pytest.mark.parametrize("boundary,w0,w1", NEWTON_CASES)
 def test_banded_system_and_residual_vector_match_reference(boundary, w0, w1):
     t, data, coeffs, a, b = _problem(12, 4, 0.25)
     h = np.diff(t)
     q = _controls(data, "perturbed", 3)
-    tgt = (q[0], q[-1]) if boundary == "paper" else (w0, w1)
-    start = EndCondition(boundary, "start", coeffs, h, tgt[0])
-    end = EndCondition(boundary, "end", coeffs, h, tgt[1])
+    start, end = _end_conditions(boundary, w0, w1, q, coeffs, h)
     state = _fastfit.Interpolation(data, a, b).state(q.T)
     f = _residual_vector(q, data, a, b, start, end)
     np.testing.assert_allclose(_residual_from_state(state, start, end), f, rtol=0, atol=2e-15)
@@ -170,7 +176,7 @@ def test_fast_evaluation_matches_reference_kernel_on_odd_controls(kind):
         ref = np.empty((tq.size, 4 if order == 0 else 3))
         s._evaluate_generic(tq, order, "body", ref)
         if order == 0:  # rounding of two formulations, links up to about 2.5 rad
-            assert np.max(_quat_angle(s(tq).as_quat(), ref)) < 4e-15
+            assert np.max(rotation_angle(_quat.mul(_quat.conj(s(tq).as_quat()), ref))) < 4e-15
         else:
             np.testing.assert_allclose(s(tq, 1), ref, rtol=0, atol=1e-14)
 
@@ -191,11 +197,6 @@ def test_segment_table_from_controls_equals_the_general_constructor():
     np.testing.assert_array_equal(fast._table, general._table)
 
 
-def _quat_angle(p, q):
-    rel = _quat.mul(_quat.conj(p), q)
-    return 2 * np.arctan2(np.linalg.norm(rel[:, :3], axis=1), np.abs(rel[:, 3]))
-
-
 @pytest.mark.parametrize("boundary,w0,w1", NEWTON_CASES)
 def test_rows_without_left_jr_inv_give_the_same_newton_step(boundary, w0, w1):
     # J_r(r) r = r: scaling block row i by J_r(r_i) leaves the solution unchanged.
@@ -204,9 +205,7 @@ def test_rows_without_left_jr_inv_give_the_same_newton_step(boundary, w0, w1):
     t, data, coeffs, a, b = _problem(15, 11, 0.25)
     h = np.diff(t)
     q = _controls(data, "perturbed", 12)
-    tgt = (q[0], q[-1]) if boundary == "paper" else (w0, w1)
-    start = EndCondition(boundary, "start", coeffs, h, tgt[0])
-    end = EndCondition(boundary, "end", coeffs, h, tgt[1])
+    start, end = _end_conditions(boundary, w0, w1, q, coeffs, h)
     f = _residual_vector(q, data, a, b, start, end)
     ref, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
     dx_ref = dgbsv(band, band, ref, -f)[2]

@@ -30,6 +30,7 @@ def fit_method(
     solver: str = "newton",
     start_rate=None,
     end_rate=None,
+    **spline_options,
 ) -> Interpolant:
     """Fit ``method`` to the data points.
 
@@ -49,6 +50,9 @@ def fit_method(
         Control-point solver of ``"quatspline"``; ignored by peers.
     start_rate, end_rate : array_like, shape (3,), optional
         Body-frame end angular velocities (rad/mm) for ``boundary="clamped"``.
+    **spline_options
+        Further :class:`~quatspline.QuaternionBSpline` arguments (``tol``,
+        ``max_iter``, ...) for ``"quatspline"``; peers take none.
 
     Returns
     -------
@@ -73,6 +77,7 @@ def fit_method(
             solver=solver,
             start_rate=start_rate,
             end_rate=end_rate,
+            **spline_options,
         )
         return Interpolant(QUATSPLINE, spline.boundary, spline.times, spline, spline)
     if method not in PEERS:
@@ -85,6 +90,8 @@ def fit_method(
             f"peer {method!r} has the fixed end condition {peer.boundary!r}; "
             f"boundary={boundary!r} applies only to {QUATSPLINE!r} ({', '.join(BOUNDARIES)})"
         )
-    if start_rate is not None or end_rate is not None:
-        raise ValueError(f"start_rate/end_rate apply only to {QUATSPLINE!r}, not {method!r}")
+    if start_rate is not None or end_rate is not None or spline_options:
+        raise ValueError(
+            f"start_rate/end_rate and spline options apply only to {QUATSPLINE!r}, not {method!r}"
+        )
     return peer

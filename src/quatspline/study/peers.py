@@ -46,6 +46,7 @@ from scipy.interpolate import CubicSpline
 from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
 from quatspline import _validate
+from quatspline._quat import continuous_signs
 
 __all__ = ["PEERS", "PEER_BOUNDARIES", "Interpolant", "fit_peer", "continuous_signs"]
 
@@ -111,17 +112,6 @@ class Interpolant:
         scalar = t.ndim == 0
         rot = self._evaluate(np.atleast_1d(t))
         return rot[0] if scalar else rot
-
-
-def continuous_signs(quat_xyzw: np.ndarray) -> np.ndarray:
-    """Copy of scalar-last quaternions flipped so that ``q_i . q_{i-1} >= 0``.
-
-    The first quaternion keeps its sign; the rotations are unchanged.
-    """
-    q = np.array(quat_xyzw, dtype=float)
-    flips = np.cumsum(np.sum(q[1:] * q[:-1], axis=1) < 0.0) % 2
-    q[1:][flips == 1] *= -1.0
-    return q
 
 
 def _to_wxyz(quat_xyzw: np.ndarray) -> np.ndarray:

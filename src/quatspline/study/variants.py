@@ -25,6 +25,7 @@ from scipy.spatial.transform import Rotation
 
 from quatspline.errors import ConvergenceError
 from quatspline.spline import QuaternionBSpline
+from quatspline.study.methods import QUATSPLINE, fit_method
 
 __all__ = ["SAMPLING", "Variant", "Fit", "variant_grid", "fit_variant", "rotations_of"]
 
@@ -115,10 +116,8 @@ def fit_variant(spec: Variant, datapoints: pd.DataFrame, tol: float, max_iter: d
     travel = datapoints["travel_mm"].to_numpy()
     rot = rotations_of(datapoints)
     if spec.is_peer:
-        from quatspline.study.peers import fit_peer
-
         t0 = time.perf_counter()
-        interp = fit_peer(spec.variant, travel, rot)
+        interp = fit_method(spec.variant, travel, rot)
         return Fit(spec, interp, fit_seconds=time.perf_counter() - t0, residual=float("nan"))
     knots = travel if spec.variant != "uniform-index" else np.arange(travel.size, dtype=float)
     rates = {}
@@ -129,7 +128,8 @@ def fit_variant(spec: Variant, datapoints: pd.DataFrame, tol: float, max_iter: d
         rates = {"start_rate": w[0] * dt0, "end_rate": w[-1] * dt1}
     t0 = time.perf_counter()
     try:
-        s = QuaternionBSpline(
+        s = fit_method(
+            QUATSPLINE,
             knots,
             rot,
             boundary=spec.boundary,
@@ -137,7 +137,7 @@ def fit_variant(spec: Variant, datapoints: pd.DataFrame, tol: float, max_iter: d
             tol=tol,
             max_iter=max_iter[spec.solver],
             **rates,
-        )
+        ).impl
     except ConvergenceError as exc:
         return Fit(
             spec,

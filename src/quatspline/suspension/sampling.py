@@ -21,6 +21,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.spatial.transform import Rotation
 
+from quatspline._quat import continuous_signs
 from quatspline.errors import ConvergenceError
 from quatspline.metrics import successive_angles
 from quatspline.suspension.kinematics import DoubleWishbone, State
@@ -72,18 +73,11 @@ def continuous_quaternions(travel: np.ndarray, rotation: Rotation) -> np.ndarray
     The sample closest to travel 0 gets ``qw >= 0``; going outwards each
     quaternion is flipped if its dot product with its neighbour is negative.
     """
-    q = rotation.as_quat()
     order = np.argsort(travel, kind="stable")
-    q = q[order]
+    q = continuous_signs(rotation.as_quat()[order])  # continuous up to one global sign
     k0 = int(np.argmin(np.abs(np.asarray(travel)[order])))
     if q[k0, 3] < 0.0:
-        q[k0] = -q[k0]
-    for k in range(k0 + 1, len(q)):
-        if np.dot(q[k], q[k - 1]) < 0.0:
-            q[k] = -q[k]
-    for k in range(k0 - 1, -1, -1):
-        if np.dot(q[k], q[k + 1]) < 0.0:
-            q[k] = -q[k]
+        q = -q
     out = np.empty_like(q)
     out[order] = q
     return out
