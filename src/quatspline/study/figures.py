@@ -24,7 +24,13 @@ __all__ = [
     "geometries",
 ]
 
-_FLOOR = 1e-16  # log axes: exact zeros are drawn at this level
+_FLOOR = 1e-16  # log axes: exact zeros are drawn at this level, the axes start there
+
+
+def _log_bottom(ax):
+    # A fixed lower limit: autoscaling to round-off-level values (zeros at data
+    # points) would move the axis with the last bits of the arithmetic.
+    ax.set_ylim(bottom=_FLOOR / 2)
 _BOUNDARIES = ("paper", "natural", "clamped", "not-a-knot")
 
 
@@ -131,6 +137,7 @@ def _panels_per_n(errors: dict, where: dict, by: str, values, stem, legend: str,
                     ax.semilogy(g.travel_mm, np.maximum(g.theta_e, _FLOOR), label=v)
             ax.set_title(f"n = {n}")
             ax.set_xlabel("wheel travel (mm)")
+        _log_bottom(axes[0, 0])  # y is shared
         axes[0, 0].set_ylabel(r"relative error $\theta_e$")
         axes[0, -1].legend(title=legend)
         fig.suptitle(title)
@@ -189,6 +196,7 @@ def solver_convergence(
                 label=f"{solver}, n = {n}",
                 markersize=3,
             )
+        _log_bottom(ax)
         ax.set_xlabel("iteration (fixed-point sweep / Newton step)")
         ax.set_ylabel("max residual (rad)")
         ax.set_title(f"Solver convergence ({geometry}; {variant}, boundary {boundary})")
@@ -215,6 +223,7 @@ def peers(errors, stem, geometry: str, n: int, method: dict, peer_names):
                 label=m,
                 linewidth=2.0 if m.startswith("quatspline") else 1.0,
             )
+        _log_bottom(ax)
         ax.set_xlabel("wheel travel (mm)")
         ax.set_ylabel(r"relative error $\theta_e$")
         ax.set_title(f"Peer methods, same data points ({geometry}, n = {n})")
@@ -233,6 +242,7 @@ def geometries(errors: dict, summary: pd.DataFrame, stem, n: int, method: dict):
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(8.4, 3.6))
         for g, d in data.groupby("geometry", sort=False):
             a1.semilogy(d.travel_mm, np.maximum(d.theta_e, _FLOOR), label=g)
+        _log_bottom(a1)
         a1.set_xlabel("wheel travel (mm)")
         a1.set_ylabel(r"relative error $\theta_e$")
         a1.set_title(f"n = {n}")
