@@ -123,10 +123,16 @@ def test_comparison_reports_a_perturbed_image(tmp_path):
     assert any(p.name.endswith("-failed-diff.png") for p in tmp_path.iterdir())
 
 
-def test_timing_outputs_never_become_baselines(tmp_path):
+def test_timing_outputs_and_diff_images_never_become_baselines(tmp_path):
     from quatspline.study.regression import baseline_files
 
     (tmp_path / "figures").mkdir()
-    for name in ("benchmarks.csv", "benchmarks.png", "fig3_error.csv", "fig3_error.png"):
+    for name in (
+        "benchmarks.csv",
+        "benchmarks.png",
+        "fig3_error.csv",
+        "fig3_error.png",
+        "knots-failed-diff.png",
+    ):
         (tmp_path / "figures" / name).write_text("x")
     assert [p.name for p in baseline_files(tmp_path)] == ["fig3_error.csv", "fig3_error.png"]

@@ -48,7 +48,8 @@ TABLES = {
 # Figure data: compared on all columns (row order is deterministic).
 FIGURE_DATA_GLOB = "figures/*.csv"
 FIGURE_PNG_GLOB = "figures/*.png"
-# Opt-in outputs made of timings (snakemake benchmarks): never baselines.
+# Opt-in outputs made of timings (snakemake benchmarks), and the diff images a
+# failed comparison leaves beside the results: never baselines.
 UNREPRODUCIBLE = ("benchmarks",)
 
 
@@ -137,7 +138,7 @@ def baseline_files(results: Path) -> list[Path]:
         files += sorted(
             p.relative_to(results)
             for p in results.glob(pattern)
-            if not p.name.startswith(UNREPRODUCIBLE)
+            if not p.name.startswith(UNREPRODUCIBLE) and not p.stem.endswith("-failed-diff")
         )
     return files
 
