@@ -1,4 +1,4 @@
-"""Exact double-wishbone ground truth: upright orientation versus vertical wheel travel.
+"""Exact suspension ground truth: upright orientation versus vertical wheel travel.
 
 Independent of the spline code. Geometry files live in ``configs/suspension/``.
 
@@ -6,6 +6,8 @@ Modules: :mod:`.geometry` (YAML loading, validation, units),
 :mod:`.closed_form` (the chain driven by the lower-arm angle, exact
 derivatives), :mod:`.travel_map` (reachable range, travel -> angle),
 :mod:`.kinematics` (:class:`DoubleWishbone`, the public API),
+:mod:`.macpherson` (:class:`MacPhersonStrut`, the second mechanism),
+:mod:`.models` (:func:`model_for`, :func:`load_model`: the class from ``type:``),
 :mod:`.sampling` (reference data products) and :mod:`.newton_check`
 (independent Newton formulation, for validation).
 
@@ -15,8 +17,17 @@ derivatives), :mod:`.travel_map` (reachable range, travel -> angle),
 """
 
 from quatspline.suspension.closed_form import EXTENDED
-from quatspline.suspension.geometry import HARDPOINTS, Geometry, load_geometry
-from quatspline.suspension.kinematics import DoubleWishbone, Pose, State
+from quatspline.suspension.geometry import (
+    HARDPOINTS,
+    HARDPOINTS_BY_TYPE,
+    MACPHERSON_HARDPOINTS,
+    MECHANISM_TYPES,
+    Geometry,
+    load_geometry,
+)
+from quatspline.suspension.kinematics import DoubleWishbone, Pose, State, SuspensionCorner
+from quatspline.suspension.macpherson import MacPhersonStrut
+from quatspline.suspension.models import MODEL_CLASSES, load_model, model_for
 from quatspline.suspension.sampling import (
     constant_angle_travel,
     datapoints_table,
@@ -27,13 +38,21 @@ from quatspline.suspension.sampling import (
 __all__ = [
     "EXTENDED",
     "HARDPOINTS",
+    "HARDPOINTS_BY_TYPE",
+    "MACPHERSON_HARDPOINTS",
+    "MECHANISM_TYPES",
+    "MODEL_CLASSES",
     "DoubleWishbone",
     "Geometry",
+    "MacPhersonStrut",
     "Pose",
     "State",
+    "SuspensionCorner",
     "constant_angle_travel",
     "datapoints_table",
     "load_geometry",
+    "load_model",
+    "model_for",
     "truth_table",
     "uniform_travel",
 ]

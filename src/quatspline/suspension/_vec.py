@@ -54,13 +54,13 @@ def trilaterate(p1, p2, p3, r1, r2, r3, sign):
     return p1 + x[..., None] * ex + y[..., None] * ey + z[..., None] * ez, h2
 
 
-def sphere_point_rates(p, centres, d_centres, dd_centres=None):
-    """First and second derivatives of a point kept at fixed distances from three centres.
+def sphere_point_rates(p, centres, d_centres, dd_centres=None, d_half_r2=None, dd_half_r2=None):
+    """First and second derivatives of a point kept at given distances from three centres.
 
-    Differentiates ``|p - c_k|^2 = const`` (implicit function theorem):
+    Differentiates ``|p - c_k|^2 = r_k^2`` (implicit function theorem):
     ``J p' = b1`` and ``J p'' = b2`` with ``J`` the rows ``(p - c_k)``,
-    ``b1_k = (p - c_k).c_k'`` and
-    ``b2_k = (p - c_k).c_k'' - |p' - c_k'|^2``.
+    ``b1_k = (p - c_k).c_k' + (r_k^2/2)'`` and
+    ``b2_k = (p - c_k).c_k'' - |p' - c_k'|^2 + (r_k^2/2)''``.
 
     Parameters
     ----------
@@ -69,6 +69,8 @@ def sphere_point_rates(p, centres, d_centres, dd_centres=None):
     centres, d_centres, dd_centres : sequence of 3 arrays broadcastable to (n, 3)
         Centres and their first and second derivatives (zeros for fixed centres).
         ``dd_centres=None`` skips the second derivative.
+    d_half_r2, dd_half_r2 : sequence of 3 arrays broadcastable to (n,), optional
+        First and second derivatives of ``r_k^2 / 2``; ``None``: constant radii.
 
     Returns
     -------
@@ -76,6 +78,8 @@ def sphere_point_rates(p, centres, d_centres, dd_centres=None):
     ddp : ndarray, shape (n, 3) or None
     """
     rows = [p - c for c in centres]
+    d_half_r2 = (0.0, 0.0, 0.0) if d_half_r2 is None else d_half_r2
+    dd_half_r2 = (0.0, 0.0, 0.0) if dd_half_r2 is None else dd_half_r2
     # Cramer's rule: J^-1 has columns r2 x r3, r3 x r1, r1 x r2 over det(J). Unlike
     # np.linalg.solve it never raises; a singular (tangent) row gives inf/nan.
     adj = (np.cross(rows[1], rows[2]), np.cross(rows[2], rows[0]), np.cross(rows[0], rows[1]))
@@ -88,13 +92,15 @@ def sphere_point_rates(p, centres, d_centres, dd_centres=None):
                 * inv_det[..., None]
             )
 
-        dp = solve([dot(r, dc) for r, dc in zip(rows, d_centres, strict=True)])
+        dp = solve(
+            [dot(r, dc) + e for r, dc, e in zip(rows, d_centres, d_half_r2, strict=True)]
+        )
         if dd_centres is None:
             return dp, None
         ddp = solve(
             [
-                dot(r, ddc) - dot(dp - dc, dp - dc)
-                for r, dc, ddc in zip(rows, d_centres, dd_centres, strict=True)
+                dot(r, ddc) - dot(dp - dc, dp - dc) + e
+                for r, dc, ddc, e in zip(rows, d_centres, dd_centres, dd_half_r2, strict=True)
             ]
         )
     return dp, ddp

@@ -1,4 +1,4 @@
-"""Double-wishbone hardpoint geometry: YAML loading, validation and unit conversion.
+"""Suspension hardpoint geometry: YAML loading, validation and unit conversion.
 
 A geometry file describes the left front corner of a vehicle in the vehicle
 frame (x forward, y left, z up) and stores the hardpoints exactly as published,
@@ -8,9 +8,10 @@ is converted to millimetres.
 File layout (all keys required unless marked optional)::
 
     name: hmmwv_front
+    type: double-wishbone  # optional: double-wishbone (default) or macpherson
     source: "where the numbers come from (file, function, licence)"
     units: in            # one of: mm, cm, m, in
-    hardpoints:          # [x, y, z] in `units`, vehicle frame
+    hardpoints:          # [x, y, z] in `units`, vehicle frame; for double-wishbone:
       wheel_center: [...]
       upper_arm_front: [...]
       upper_arm_rear: [...]
@@ -21,6 +22,14 @@ File layout (all keys required unless marked optional)::
       tie_rod_inner: [...]
       tie_rod_outer: [...]
     spin_axis: [0, 1, 0] # optional, design wheel spin axis (unitless, outboard)
+
+A ``macpherson`` corner has the hardpoints :data:`MACPHERSON_HARDPOINTS`
+instead: ``wheel_center``, ``lower_arm_front``, ``lower_arm_rear``,
+``lower_ball_joint``, ``strut_top`` (chassis top mount), ``strut_lower`` (a
+point of the strut axis fixed in the upright), ``tie_rod_inner``,
+``tie_rod_outer``. The hardpoints required depend on the type
+(:data:`HARDPOINTS_BY_TYPE`); a missing or unknown one is a ``ValueError``
+naming it and the type.
 
 Any other top-level key (``description``, ``licence``, ``notes`` ...) is kept
 as free text and ignored by the model.
@@ -37,7 +46,16 @@ from types import MappingProxyType
 import numpy as np
 import yaml
 
-__all__ = ["HARDPOINTS", "UNITS_TO_MM", "Geometry", "geometry_from_mapping", "load_geometry"]
+__all__ = [
+    "HARDPOINTS",
+    "HARDPOINTS_BY_TYPE",
+    "MACPHERSON_HARDPOINTS",
+    "MECHANISM_TYPES",
+    "UNITS_TO_MM",
+    "Geometry",
+    "geometry_from_mapping",
+    "load_geometry",
+]
 
 #: Hardpoint names, in a fixed order. Chrono names in brackets:
 #: wheel_center (SPINDLE), upper_arm_front/rear (UCA_F/UCA_B), upper_ball_joint
@@ -55,6 +73,28 @@ HARDPOINTS = (
     "tie_rod_outer",
 )
 
+#: MacPherson-strut hardpoint names. Chrono names in brackets: wheel_center
+#: (SPINDLE), lower_arm_front/rear (LCA_F/LCA_B), lower_ball_joint (LCA_U),
+#: strut_top (SHOCK_C, chassis top mount), strut_lower (SHOCK_U, on the strut
+#: axis, fixed in the upright), tie_rod_inner (TIEROD_C), tie_rod_outer (TIEROD_U).
+MACPHERSON_HARDPOINTS = (
+    "wheel_center",
+    "lower_arm_front",
+    "lower_arm_rear",
+    "lower_ball_joint",
+    "strut_top",
+    "strut_lower",
+    "tie_rod_inner",
+    "tie_rod_outer",
+)
+
+#: Hardpoint names of each mechanism type (the ``type:`` key of a geometry file).
+HARDPOINTS_BY_TYPE = MappingProxyType(
+    {"double-wishbone": HARDPOINTS, "macpherson": MACPHERSON_HARDPOINTS}
+)
+#: Accepted values of ``type:``; files without the key are double wishbones.
+MECHANISM_TYPES = tuple(HARDPOINTS_BY_TYPE)
+
 #: Accepted length units and their size in millimetres (the inch is exact).
 UNITS_TO_MM = MappingProxyType({"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4})
 
@@ -69,7 +109,7 @@ def _readonly(a: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Geometry:
-    """Hardpoints of one double-wishbone corner, in mm, vehicle frame.
+    """Hardpoints of one suspension corner, in mm, vehicle frame.
 
     Attributes
     ----------
@@ -80,12 +120,14 @@ class Geometry:
     units_published : str
         Length unit of the published numbers (``"in"``, ``"m"`` ...).
     hardpoints : Mapping[str, ndarray]
-        Read-only ``(3,)`` float arrays in mm, keys :data:`HARDPOINTS`;
-        x forward, y left, z up. ``geometry[name]`` returns a writable copy
+        Read-only ``(3,)`` float arrays in mm, keys
+        ``HARDPOINTS_BY_TYPE[mechanism]``; x forward, y left, z up. ``geometry[name]`` returns a writable copy
         (scipy's ``Rotation.apply`` rejects read-only arrays).
     spin_axis : ndarray
         Read-only unit ``(3,)`` design spin axis of the wheel, pointing
         outboard; ``(0, 1, 0)`` unless the file gives one.
+    mechanism : str
+        One of :data:`MECHANISM_TYPES`; ``"double-wishbone"`` by default.
     """
 
     name: str
@@ -93,18 +135,29 @@ class Geometry:
     units_published: str
     hardpoints: Mapping[str, np.ndarray]
     spin_axis: np.ndarray = field(default_factory=lambda: _readonly([0.0, 1.0, 0.0]))
+    mechanism: str = "double-wishbone"
 
     def __post_init__(self) -> None:
-        missing = [k for k in HARDPOINTS if k not in self.hardpoints]
+        if self.mechanism not in HARDPOINTS_BY_TYPE:
+            raise ValueError(
+                f"geometry {self.name!r}: unknown type {self.mechanism!r}; expected one of "
+                f"{list(MECHANISM_TYPES)}"
+            )
+        names = HARDPOINTS_BY_TYPE[self.mechanism]
+        missing = [k for k in names if k not in self.hardpoints]
         if missing:
-            raise ValueError(f"geometry {self.name!r}: missing hardpoint(s) {missing}")
-        extra = sorted(set(self.hardpoints) - set(HARDPOINTS))
+            raise ValueError(
+                f"geometry {self.name!r}: missing hardpoint(s) {missing} for type "
+                f"{self.mechanism!r}"
+            )
+        extra = sorted(set(self.hardpoints) - set(names))
         if extra:
             raise ValueError(
-                f"geometry {self.name!r}: unknown hardpoint(s) {extra}; expected {list(HARDPOINTS)}"
+                f"geometry {self.name!r}: unknown hardpoint(s) {extra} for type "
+                f"{self.mechanism!r}; expected {list(names)}"
             )
         pts = {}
-        for k in HARDPOINTS:
+        for k in names:
             v = np.asarray(self.hardpoints[k], dtype=float)
             if v.shape != (3,) or not np.all(np.isfinite(v)):
                 raise ValueError(
@@ -166,19 +219,27 @@ def geometry_from_mapping(data: Mapping, origin: str = "<mapping>") -> Geometry:
         raise ValueError(
             f"{origin}: unknown units {units!r}; expected one of {sorted(UNITS_TO_MM)}"
         )
+    mechanism = data.get("type", "double-wishbone")
+    if not isinstance(mechanism, str) or mechanism.strip() not in HARDPOINTS_BY_TYPE:
+        raise ValueError(
+            f"{origin}: unknown type {mechanism!r}; expected one of {list(MECHANISM_TYPES)}"
+        )
+    mechanism = mechanism.strip()
+    names = HARDPOINTS_BY_TYPE[mechanism]
     raw = data["hardpoints"]
     if not isinstance(raw, Mapping):
         raise ValueError(f"{origin}: key 'hardpoints' must be a mapping of name -> [x, y, z]")
-    missing = [k for k in HARDPOINTS if k not in raw]
+    missing = [k for k in names if k not in raw]
     if missing:
-        raise ValueError(f"{origin}: missing hardpoint(s) {missing}")
-    extra = sorted(set(raw) - set(HARDPOINTS))
+        raise ValueError(f"{origin}: missing hardpoint(s) {missing} for type {mechanism!r}")
+    extra = sorted(set(raw) - set(names))
     if extra:
-        raise ValueError(f"{origin}: unknown hardpoint(s) {extra}; expected {list(HARDPOINTS)}")
+        raise ValueError(
+            f"{origin}: unknown hardpoint(s) {extra} for type {mechanism!r}; "
+            f"expected {list(names)}"
+        )
     scale = UNITS_TO_MM[units]
-    points = {
-        k: np.array(_vector(raw[k], f"{origin}: hardpoint {k!r}")) * scale for k in HARDPOINTS
-    }
+    points = {k: np.array(_vector(raw[k], f"{origin}: hardpoint {k!r}")) * scale for k in names}
     kwargs = {}
     if "spin_axis" in data:
         kwargs["spin_axis"] = np.array(_vector(data["spin_axis"], f"{origin}: key 'spin_axis'"))
@@ -187,12 +248,13 @@ def geometry_from_mapping(data: Mapping, origin: str = "<mapping>") -> Geometry:
         source=" ".join(data["source"].split()),
         units_published=units,
         hardpoints=points,
+        mechanism=mechanism,
         **kwargs,
     )
 
 
 def load_geometry(path: str | Path) -> Geometry:
-    """Load a double-wishbone geometry file and convert it to millimetres.
+    """Load a suspension geometry file and convert it to millimetres.
 
     Parameters
     ----------

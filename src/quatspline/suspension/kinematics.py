@@ -1,4 +1,8 @@
-"""Exact double-wishbone kinematics as a function of vertical wheel travel.
+"""Exact suspension kinematics as a function of vertical wheel travel.
+
+:class:`SuspensionCorner` is the travel-driven public API shared by the
+mechanisms; :class:`DoubleWishbone` is the double wishbone, and
+:class:`~quatspline.suspension.macpherson.MacPhersonStrut` the strut.
 
 Conventions
 -----------
@@ -27,12 +31,10 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from quatspline.suspension.closed_form import ClosedFormChain
-from quatspline.suspension.geometry import HARDPOINTS, Geometry
+from quatspline.suspension.geometry import HARDPOINTS_BY_TYPE, Geometry
 from quatspline.suspension.travel_map import TravelMap
 
-__all__ = ["DoubleWishbone", "Pose", "State"]
-
-_MOVING = ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "wheel_center")
+__all__ = ["DoubleWishbone", "Pose", "State", "SuspensionCorner"]
 
 
 @dataclass(frozen=True)
@@ -48,8 +50,9 @@ class Pose:
     wheel_center : ndarray, shape (n, 3) or (3,)
         Wheel centre in mm, vehicle frame.
     points : Mapping[str, ndarray]
-        All hardpoints (names of :data:`~quatspline.suspension.geometry.HARDPOINTS`)
-        in mm, shape (n, 3) or (3,); chassis-fixed ones are repeated.
+        All hardpoints of the mechanism (names of
+        :data:`~quatspline.suspension.geometry.HARDPOINTS_BY_TYPE`) in mm,
+        shape (n, 3) or (3,); chassis-fixed ones are repeated.
     lower_arm_angle : ndarray, shape (n,) or ()
         Lower-arm rotation from design in rad (about rear -> front pivot axis).
     """
@@ -92,37 +95,38 @@ def _check_frame(frame: str) -> str:
     return frame
 
 
-class DoubleWishbone:
-    """Exact kinematics of a double-wishbone corner versus vertical wheel travel.
+class SuspensionCorner:
+    """Travel-driven exact kinematics of a one-degree-of-freedom corner (base class).
 
-    Wishbones rotate about their inner-pivot axes, spherical joints at the ball
-    joints, a fixed-length tie rod with the steering rack held fixed, rigid
-    upright carrying the ball joints, the tie-rod outer point and the wheel
-    centre. Driven by the lower-arm angle every step is closed form
-    (:mod:`~quatspline.suspension.closed_form`); travel -> angle is a
-    bracketed Newton solve to full double precision
-    (:mod:`~quatspline.suspension.travel_map`).
-
-    Parameters
-    ----------
-    geometry : Geometry
-        From :func:`~quatspline.suspension.geometry.load_geometry`.
-
-    Raises
-    ------
-    ValueError
-        For a degenerate geometry (coincident pivots, ball joint on its arm
-        axis, design pose at a reach limit / dead centre).
+    A subclass sets :attr:`MECHANISM` (the geometry ``type:``), the closed-form
+    chain class driven by the lower-arm angle (:attr:`_CHAIN`), the names of
+    the points that move with the upright (:attr:`_MOVING`) and the drawing
+    description :attr:`LINKAGE` / :attr:`CHASSIS_POINTS`.
     """
 
+    #: Geometry ``type:`` this class models.
+    MECHANISM: str = ""
+    #: How to draw the mechanism: (label, hardpoint names of a polyline), in order.
+    LINKAGE: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    #: Names of the chassis-fixed points.
+    CHASSIS_POINTS: tuple[str, ...] = ()
+    _CHAIN = None
+    _MOVING: tuple[str, ...] = ()
+
     def __init__(self, geometry: Geometry):
+        if geometry.mechanism != self.MECHANISM:
+            raise ValueError(
+                f"geometry {geometry.name!r} has type {geometry.mechanism!r}; "
+                f"{type(self).__name__} needs type {self.MECHANISM!r} (use "
+                "quatspline.suspension.model_for)"
+            )
         self.geometry = geometry
-        self._chain = ClosedFormChain(geometry)
+        self._chain = self._CHAIN(geometry)
         self._map = TravelMap(self._chain)
 
     def __repr__(self) -> str:
         lo, hi = self.travel_limits()
-        return f"DoubleWishbone({self.geometry.name!r}, travel {lo:.3f}..{hi:.3f} mm)"
+        return f"{type(self).__name__}({self.geometry.name!r}, travel {lo:.3f}..{hi:.3f} mm)"
 
     # ------------------------------------------------------------------ range
     def travel_limits(self) -> tuple[float, float]:
@@ -204,8 +208,8 @@ class DoubleWishbone:
 
     def _pose_from_chain(self, ts, c) -> dict:
         pts = {}
-        for k in HARDPOINTS:
-            if k in _MOVING:
+        for k in HARDPOINTS_BY_TYPE[self.MECHANISM]:
+            if k in self._MOVING:
                 pts[k] = getattr(c, k).astype(float)
             else:
                 pts[k] = np.broadcast_to(self.geometry[k], (ts.size, 3)).copy()
@@ -279,3 +283,54 @@ class DoubleWishbone:
         t = self._travel(travel)
         c = self._chain.evaluate(self._map.theta(np.atleast_1d(t)), order=0)
         return self._alignment(c.matrix)[1].astype(float).reshape(t.shape)
+
+
+class DoubleWishbone(SuspensionCorner):
+    """Exact kinematics of a double-wishbone corner versus vertical wheel travel.
+
+    Wishbones rotate about their inner-pivot axes, spherical joints at the ball
+    joints, a fixed-length tie rod with the steering rack held fixed, rigid
+    upright carrying the ball joints, the tie-rod outer point and the wheel
+    centre. Driven by the lower-arm angle every step is closed form
+    (:mod:`~quatspline.suspension.closed_form`); travel -> angle is a
+    bracketed Newton solve to full double precision
+    (:mod:`~quatspline.suspension.travel_map`).
+
+    Parameters
+    ----------
+    geometry : Geometry
+        From :func:`~quatspline.suspension.geometry.load_geometry`.
+
+    Raises
+    ------
+    ValueError
+        For a degenerate geometry (coincident pivots, ball joint on its arm
+        axis, design pose at a reach limit / dead centre).
+    """
+
+    MECHANISM = "double-wishbone"
+    LINKAGE = (
+        ("upper wishbone", ("upper_arm_front", "upper_ball_joint", "upper_arm_rear")),
+        ("lower wishbone", ("lower_arm_front", "lower_ball_joint", "lower_arm_rear")),
+        ("tie rod", ("tie_rod_inner", "tie_rod_outer")),
+        (
+            "upright",
+            (
+                "lower_ball_joint",
+                "upper_ball_joint",
+                "tie_rod_outer",
+                "lower_ball_joint",
+                "wheel_center",
+                "upper_ball_joint",
+            ),
+        ),
+    )
+    CHASSIS_POINTS = (
+        "upper_arm_front",
+        "upper_arm_rear",
+        "lower_arm_front",
+        "lower_arm_rear",
+        "tie_rod_inner",
+    )
+    _CHAIN = ClosedFormChain
+    _MOVING = ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "wheel_center")
