@@ -92,9 +92,7 @@ def sphere_point_rates(p, centres, d_centres, dd_centres=None, d_half_r2=None, d
                 * inv_det[..., None]
             )
 
-        dp = solve(
-            [dot(r, dc) + e for r, dc, e in zip(rows, d_centres, d_half_r2, strict=True)]
-        )
+        dp = solve([dot(r, dc) + e for r, dc, e in zip(rows, d_centres, d_half_r2, strict=True)])
         if dd_centres is None:
             return dp, None
         ddp = solve(

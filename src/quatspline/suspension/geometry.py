@@ -121,8 +121,9 @@ class Geometry:
         Length unit of the published numbers (``"in"``, ``"m"`` ...).
     hardpoints : Mapping[str, ndarray]
         Read-only ``(3,)`` float arrays in mm, keys
-        ``HARDPOINTS_BY_TYPE[mechanism]``; x forward, y left, z up. ``geometry[name]`` returns a writable copy
-        (scipy's ``Rotation.apply`` rejects read-only arrays).
+        ``HARDPOINTS_BY_TYPE[mechanism]``; x forward, y left, z up.
+        ``geometry[name]`` returns a writable copy (scipy's ``Rotation.apply``
+        rejects read-only arrays).
     spin_axis : ndarray
         Read-only unit ``(3,)`` design spin axis of the wheel, pointing
         outboard; ``(0, 1, 0)`` unless the file gives one.
@@ -235,8 +236,7 @@ def geometry_from_mapping(data: Mapping, origin: str = "<mapping>") -> Geometry:
     extra = sorted(set(raw) - set(names))
     if extra:
         raise ValueError(
-            f"{origin}: unknown hardpoint(s) {extra} for type {mechanism!r}; "
-            f"expected {list(names)}"
+            f"{origin}: unknown hardpoint(s) {extra} for type {mechanism!r}; expected {list(names)}"
         )
     scale = UNITS_TO_MM[units]
     points = {k: np.array(_vector(raw[k], f"{origin}: hardpoint {k!r}")) * scale for k in names}

@@ -17,9 +17,7 @@ from quatspline.suspension.macpherson import MacPhersonStrut
 __all__ = ["MODEL_CLASSES", "load_model", "model_for"]
 
 #: Mechanism class of each geometry ``type:``.
-MODEL_CLASSES = MappingProxyType(
-    {cls.MECHANISM: cls for cls in (DoubleWishbone, MacPhersonStrut)}
-)
+MODEL_CLASSES = MappingProxyType({cls.MECHANISM: cls for cls in (DoubleWishbone, MacPhersonStrut)})
 
 
 def model_for(geometry: Geometry) -> SuspensionCorner:
