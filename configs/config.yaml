@@ -2,7 +2,7 @@
 # Travel in mm, angles in rad; degrees only in figures and tables.
 
 geometry_dir: configs/suspension
-geometries: [hmmwv_front, sedan, generic]
+geometries: [hmmwv_front, sedan, generic, bmw_e90_front]
 paper_geometry: hmmwv_front          # its figures also go to results/figures/
 
 travel_range: [-80.0, 80.0]          # mm, vertical wheel-centre travel
@@ -46,3 +46,7 @@ robustness:
   seeds: [0, 1]
 
 claims: paper/claims.yaml
+
+# Cross-check of the exact truth against the Exudyn multibody model (every geometry, at the
+# truth samples); a larger difference stops the pipeline. Skipped if exudyn is not installed.
+truth_check: {angle_tol_rad: 1.0e-12, wheel_center_tol_mm: 1.0e-9}

@@ -59,6 +59,7 @@ def all_outputs():
     out += [f"results/figures/{f}.{e}" for f in FIGURES + ["geometries"] for e in FIGURE_FILES]
     out += [f"results/rerun/{g}_n{n}.rrd" for g in GEOMETRIES for n in NS]
     out += STUDY_OUTPUTS
+    out += ["results/truth_check.csv"]
     return out
 
 

@@ -22,6 +22,7 @@ rule report:
         orders="results/convergence_orders.csv",
         robustness="results/robustness.csv",
         solver_study="results/solver_study.csv",
+        truth_check="results/truth_check.csv",
         code=lib("study/claims.py", "study/report.py", "study/steps.py"),
     output:
         report=report("results/report.md", category="Tables", caption="../report/report.rst"),

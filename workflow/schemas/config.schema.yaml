@@ -95,6 +95,13 @@ properties:
         items: {type: integer, minimum: 0}
     required: [steps_deg, spacing_ratios, n, seeds]
   claims: {type: string}
+  truth_check:
+    type: object
+    description: tolerances of the Exudyn cross-check of the truth (optional)
+    additionalProperties: false
+    properties:
+      angle_tol_rad: {type: number, exclusiveMinimum: 0}
+      wheel_center_tol_mm: {type: number, exclusiveMinimum: 0}
 required: [geometry_dir, geometries, paper_geometry, travel_range, truth_samples, n_points,
            constant_angle_rtol, variants, boundaries, solvers, tol, max_iter, paper_method,
            interior, peers, convergence, robustness, claims]

@@ -1,4 +1,4 @@
-"""Exact truth and look-up tables of one geometry (rule reference)."""
+"""Exact truth, look-up tables and Exudyn cross-check of one geometry (rule reference)."""
 
 import sys
 
@@ -15,4 +15,6 @@ with open(sm.log[0], "w") as sys.stderr:
         sm.params.rtol,
         sm.output.truth,
         dict(zip(keys, sm.output.datapoints, strict=True)),
+        truth_check_csv=sm.output.truth_check,
+        truth_check_tol=dict(sm.params.truth_check_tol),
     )

@@ -40,7 +40,7 @@ def check_config(config: dict, base: str | Path = ".") -> None:
     need not be in the grid (a run of one variant through a ``results/fits/``
     target); the figure and report steps say so if they need it.
     """
-    from quatspline.suspension import DoubleWishbone, load_geometry
+    from quatspline.suspension import load_model
 
     base = Path(base)
     lo, hi = config["travel_range"]
@@ -62,7 +62,7 @@ def check_config(config: dict, base: str | Path = ".") -> None:
         if not path.is_file():
             raise ValueError(f"config key 'geometries': unknown geometry {name!r} (no file {path})")
         try:
-            model = DoubleWishbone(load_geometry(path))
+            model = load_model(path)
         except ValueError as exc:
             raise ValueError(f"config key 'geometries': geometry {name!r}: {exc}") from exc
         tmin, tmax = model.travel_limits()

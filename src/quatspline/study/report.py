@@ -257,3 +257,49 @@ def _end_condition_note(s_geo: pd.DataFrame, pm: dict) -> str:
         "that is why the error is not constant inside the interval and why it falls only "
         "slowly with n."
     )
+
+
+def truth_check_section(table: pd.DataFrame) -> tuple[str, pd.DataFrame]:
+    """Intro text and table of the "truth vs engine" section from ``results/truth_check.csv``.
+
+    States the agreement of the exact truth with the Exudyn model per geometry,
+    and says plainly when the check was skipped (exudyn not installed).
+    """
+    done = table[table.status != "skipped"]
+    skipped = table[table.status == "skipped"]
+    parts = [
+        "The exact truth (closed form) against an independent rebuild of every corner in the "
+        "Exudyn multibody code (rigid arms on revolute joints, spherical ball joints, tie rod as "
+        "a distance constraint, MacPherson strut axis through its top mount, wheel-centre "
+        "height prescribed; static Newton solves to 1e-14), at every truth sample."
+    ]
+    if not done.empty:
+        parts.append(
+            f"Largest differences over {', '.join(done.geometry)}: "
+            f"{done.max_angle_diff_rad.max():.2g} rad in orientation and "
+            f"{done.max_wheel_center_diff_mm.max():.2g} mm in wheel centre (targets "
+            f"{done.angle_tol_rad.min():g} rad and {done.wheel_center_tol_mm.min():g} mm); "
+            f"{(done.status == 'passed').sum()} of {len(done)} geometries passed."
+        )
+    if not skipped.empty:
+        parts.append(
+            f"NOT CHECKED (exudyn is not installed): {', '.join(skipped.geometry)}. Install the "
+            "`study` extra to cross-check the truth."
+        )
+    shown = table[
+        [
+            "geometry",
+            "mechanism",
+            "status",
+            "max_angle_diff_rad",
+            "max_wheel_center_diff_mm",
+            "travels_checked",
+        ]
+    ].rename(
+        columns={
+            "max_angle_diff_rad": "max angle diff (rad)",
+            "max_wheel_center_diff_mm": "max wheel-centre diff (mm)",
+            "travels_checked": "travels",
+        }
+    )
+    return " ".join(parts), shown

@@ -18,32 +18,87 @@ from quatspline.study.case import SUMMARY_COLUMNS, run_case
 from quatspline.study.plotting import write_csv
 from quatspline.study.variants import variant_grid
 
-__all__ = ["reference", "fit_case", "collect_summary", "environment"]
+__all__ = [
+    "reference",
+    "truth_check",
+    "collect_truth_check",
+    "fit_case",
+    "collect_summary",
+    "environment",
+]
 
 
-def reference(geometry_yaml, travel_range, n_samples, n_points, rtol, truth_csv, datapoint_csvs):
-    """Exact truth table and the look-up tables of one geometry.
+def reference(
+    geometry_yaml,
+    travel_range,
+    n_samples,
+    n_points,
+    rtol,
+    truth_csv,
+    datapoint_csvs,
+    truth_check_csv=None,
+    truth_check_tol=None,
+):
+    """Exact truth table and the look-up tables of one geometry, and the engine cross-check.
 
     ``datapoint_csvs`` maps ``(sampling, n)`` (sampling ``constant-angle`` or
-    ``uniform``) to an output path.
+    ``uniform``) to an output path. With ``truth_check_csv`` the truth is
+    cross-checked against the Exudyn model (:mod:`quatspline.engines.truth_check`,
+    tolerances ``truth_check_tol = {"angle_tol_rad", "wheel_center_tol_mm"}``)
+    and a disagreement raises :class:`~quatspline.engines.truth_check.TruthCheckError`.
     """
     from quatspline.suspension import (
-        DoubleWishbone,
         constant_angle_travel,
         datapoints_table,
-        load_geometry,
+        load_model,
         truth_table,
         uniform_travel,
     )
 
-    model = DoubleWishbone(load_geometry(geometry_yaml))
-    write_csv(truth_table(model, travel_range, n_samples), truth_csv)
+    model = load_model(geometry_yaml)
+    truth = truth_table(model, travel_range, n_samples)
+    write_csv(truth, truth_csv)
+    if truth_check_csv is not None:
+        truth_check(model.geometry, truth, truth_check_tol or {}, truth_check_csv)
     for (sampling, n), path in datapoint_csvs.items():
         if sampling == "constant-angle":
             travel = constant_angle_travel(model, n, travel_range, rtol=rtol)
         else:
             travel = uniform_travel(n, travel_range)
         write_csv(datapoints_table(model, travel), path)
+
+
+def truth_check(geometry, truth, tol, out_csv):
+    """Exudyn cross-check of one geometry's truth table; see :func:`reference`."""
+    import sys
+
+    from quatspline.engines.truth_check import check_truth, raise_on_failure
+
+    row, seconds = check_truth(
+        geometry,
+        truth,
+        float(tol.get("angle_tol_rad", 1e-12)),
+        float(tol.get("wheel_center_tol_mm", 1e-9)),
+    )
+    r = row.iloc[0]
+    print(
+        f"truth check {geometry.name}: {r.status}, {r.travels_checked} travels, max angle "
+        f"{r.max_angle_diff_rad:.3g} rad, max wheel centre {r.max_wheel_center_diff_mm:.3g} mm, "
+        f"{seconds:.3f} s",
+        file=sys.stderr,
+    )
+    raise_on_failure(row)
+    write_csv(row, out_csv)
+
+
+def collect_truth_check(check_csvs, out_csv):
+    """``results/truth_check.csv``: the per-geometry truth-check rows, in the given order."""
+    from quatspline.engines.truth_check import TRUTH_CHECK_COLUMNS, raise_on_failure
+
+    df = pd.concat([pd.read_csv(p) for p in check_csvs], ignore_index=True)
+    df = df.reindex(columns=list(TRUTH_CHECK_COLUMNS))
+    raise_on_failure(df)
+    write_csv(df, out_csv)
 
 
 def fit_case(
@@ -185,14 +240,14 @@ def recording(geometry_yaml, curve_csv, errors_csv, out_rrd, title):
     (``travel_mm, qx, qy, qz, qw``), written by :func:`fit_case`.
     """
     from quatspline.study.recording import write_recording
-    from quatspline.suspension import DoubleWishbone, load_geometry
+    from quatspline.suspension import load_model
 
     curve = pd.read_csv(curve_csv)
     errors = pd.read_csv(errors_csv)
     nu = errors[(errors.variant == "nonuniform") & (errors.solver == "newton")]
     write_recording(
         out_rrd,
-        DoubleWishbone(load_geometry(geometry_yaml)),
+        load_model(geometry_yaml),
         curve.travel_mm.to_numpy(),
         curve[["qx", "qy", "qz", "qw"]].to_numpy(),
         nu[["boundary", "travel_mm", "theta_e"]],
@@ -210,12 +265,15 @@ def report(
     out_md,
     out_claims_csv,
     extra_tables=None,
+    truth_check_csv=None,
 ):
     """Claims verdicts (``out_claims_csv``) and ``results/report.md``.
 
     ``error_csvs`` and ``datapoint_csvs`` map ``(geometry, n)`` to the case's
     errors and the paper method's data points; ``extra_tables`` maps a section
-    title to ``(intro, csv path)`` for tables of the further studies.
+    title to ``(intro, csv path)`` for tables of the further studies;
+    ``truth_check_csv`` (``results/truth_check.csv``) adds the "truth vs
+    engine" section.
     """
     import yaml
 
@@ -268,6 +326,10 @@ def report(
             ),
             **extra,
         }
+    if truth_check_csv is not None:
+        from quatspline.study.report import truth_check_section
+
+        extra["Truth vs engine (Exudyn)"] = truth_check_section(pd.read_csv(truth_check_csv))
     with open(environment_json, encoding="utf-8") as fh:
         env = json.load(fh)
     write_report(out_md, verdicts, summary, config, env, extra)
@@ -282,9 +344,9 @@ def convergence_study(
         convergence_table,
         figure_convergence,
     )
-    from quatspline.suspension import DoubleWishbone, load_geometry
+    from quatspline.suspension import load_model
 
-    model = DoubleWishbone(load_geometry(geometry_yaml))
+    model = load_model(geometry_yaml)
     table = convergence_table(
         model,
         [int(n) for n in ns],
