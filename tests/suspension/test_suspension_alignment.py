@@ -6,7 +6,8 @@ from scipy.spatial.transform import Rotation
 TRAVEL = np.linspace(-80.0, 80.0, 161)
 
 
-def test_zero_static_camber_and_toe(model):
+def test_zero_static_camber_and_toe(any_model):
+    model = any_model
     # spin axis +y at design (no spindle-axis point in the sources): 0 deg to rounding
     assert abs(model.camber_deg(0.0)) <= 1e-12 and abs(model.toe_deg(0.0)) <= 1e-12
 
@@ -38,7 +39,8 @@ def test_hmmwv_camber_curve_plausible(hmmwv):
     assert 0.2 < np.ptp(toe) < 2.0
 
 
-def test_alignment_matches_state(model):
+def test_alignment_matches_state(any_model):
+    model = any_model
     st = model.state(TRAVEL)
     np.testing.assert_array_equal(st.camber_deg, model.camber_deg(TRAVEL))
     np.testing.assert_array_equal(st.toe_deg, model.toe_deg(TRAVEL))

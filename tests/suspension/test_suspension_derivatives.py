@@ -18,7 +18,8 @@ def _rel(err, ref):
     return np.max(np.abs(err)) / np.max(np.abs(ref))
 
 
-def test_rates_against_finite_differences(model):
+def test_rates_against_finite_differences(any_model):
+    model = any_model
     st = model.state(T)
     # R(t + tau) = R(t) exp([phi(tau)]x): phi'(0) = w_body, phi''(0) = dw_body/ds exactly
     phi = np.stack([(st.rotation.inv() * model.pose(T + k * H).rotation).as_rotvec() for k in K])
@@ -40,7 +41,8 @@ def test_rates_against_finite_differences(model):
     np.testing.assert_allclose(st.wheel_center_velocity[:, 2], 1.0, rtol=0, atol=1e-14)
 
 
-def test_frame_relations(model):
+def test_frame_relations(any_model):
+    model = any_model
     st = model.state(T)
     # w_s = R w_b and dw_s/ds = R dw_b/ds (w x w = 0); float64 rounding only
     np.testing.assert_allclose(st.rotation.apply(st.omega_body), st.omega_space, atol=1e-18)
@@ -50,7 +52,8 @@ def test_frame_relations(model):
     np.testing.assert_array_equal(model.wheel_center_velocity(T), st.wheel_center_velocity)
 
 
-def test_rigidity_self_check(model):
+def test_rigidity_self_check(any_model):
+    model = any_model
     # the IFT point rates make A' A^-1 skew to rounding: sym part / |w| ~ eps
     c = model._chain.evaluate(model._map.theta(T), order=1)
     assert np.max(c.asym / np.linalg.norm(c.omega.astype(float), axis=1)) <= 1e-14

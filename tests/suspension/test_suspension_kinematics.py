@@ -51,7 +51,8 @@ def test_constraint_residuals_below_1e_9_mm(model, geometries):
     )
 
 
-def test_all_geometries_assemble_over_80mm(model):
+def test_all_geometries_assemble_over_80mm(any_model):
+    model = any_model
     lo, hi = model.travel_limits()
     assert lo < -80.0 and hi > 80.0
     p = model.pose(TRAVEL)
@@ -62,7 +63,8 @@ def test_all_geometries_assemble_over_80mm(model):
     assert np.all(np.diff(p.lower_arm_angle) * np.sign(p.lower_arm_angle[-1]) > 0)
 
 
-def test_travel_limits_are_the_edge_of_assembly(model):
+def test_travel_limits_are_the_edge_of_assembly(any_model):
+    model = any_model
     lo, hi = model.travel_limits()
     tm = model._map
     inside = np.array(tm.theta_limits, dtype=np.longdouble)

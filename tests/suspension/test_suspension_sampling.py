@@ -25,7 +25,8 @@ EXPECTED_TRUTH = (
 ).split(", ")
 
 
-def test_truth_table_columns_and_content(model):
+def test_truth_table_columns_and_content(any_model):
+    model = any_model
     df = truth_table(model)
     assert list(df.columns) == EXPECTED_TRUTH == list(TRUTH_COLUMNS)
     assert len(df) == 500 and df.notna().all().all()
@@ -69,7 +70,8 @@ def test_continuous_quaternions_fixes_signs():
 
 
 @pytest.mark.parametrize("n", [33, 49, 98])
-def test_constant_angle_spacing_hits_1e_12(model, n):
+def test_constant_angle_spacing_hits_1e_12(any_model, n):
+    model = any_model
     t = constant_angle_travel(model, n)
     assert t.shape == (n,) and t[0] == -80.0 and t[-1] == 80.0
     assert np.all(np.diff(t) > 0)
