@@ -158,11 +158,11 @@ class ExudynCorner:
             )
             axis = (front - rear) / np.linalg.norm(front - rear)
             mbs.CreateRevoluteJoint(
-                bodyNumbers=[ground, body], position=list(front), axis=list(axis), show=False
+                itemNumbers=[ground, body], position=list(front), axis=list(axis), show=False
             )
-            mbs.CreateSphericalJoint(bodyNumbers=[body, upright], position=list(ball), show=False)
+            mbs.CreateSphericalJoint(itemNumbers=[body, upright], position=list(ball), show=False)
         mbs.CreateDistanceConstraint(
-            bodyNumbers=[ground, upright],
+            itemNumbers=[ground, upright],
             localPosition0=list(g["tie_rod_inner"]),
             localPosition1=list(g["tie_rod_outer"] - g["wheel_center"]),
             show=False,
@@ -175,7 +175,7 @@ class ExudynCorner:
             e2 /= np.linalg.norm(e2)
             axes = np.column_stack([d, e2, np.cross(d, e2)])
             mbs.CreateGenericJoint(
-                bodyNumbers=[upright, ground],
+                itemNumbers=[upright, ground],
                 position=list(g["strut_top"]),
                 rotationMatrixAxes=axes,
                 constrainedAxes=[0, 1, 1, 0, 0, 0],
@@ -195,9 +195,12 @@ class ExudynCorner:
         st.numberOfLoadSteps = 1
         st.adaptiveStep = False
         st.verboseMode = 0
-        s.displayComputationTime = False
-        s.displayStatistics = False
-        s.linearSolverType = exu.LinearSolverType.EXUdense
+        s.solution.file.write = False  # no solution/ folder in the working directory
+        s.solution.restart.write = False
+        s.solution.sensors.active = False
+        s.show.computationTime = False
+        s.show.statistics = False
+        s.linearSolver.solverType = exu.LinearSolverType.EXUdense
         self._settings = s
         self._design = self._coordinates()
 
@@ -214,8 +217,11 @@ class ExudynCorner:
             coordinates=list(start), configuration=exu.ConfigurationType.Initial
         )
         mbs.SetObjectParameter(self._drive, "offset", float(travel_mm) * _MM)
-        with contextlib.redirect_stdout(io.StringIO()):
-            ok = mbs.SolveStatic(self._settings)
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            try:
+                ok = mbs.SolveStatic(self._settings)
+            except exu.SolverError:  # e.g. a singular Jacobian beyond the reach limit
+                ok = False
         steps = int(mbs.sys["staticSolver"].it.newtonStepsCount)
         if not ok:
             raise ConvergenceError(
