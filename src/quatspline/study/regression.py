@@ -44,6 +44,13 @@ TABLES = {
         "exact": ["status", "iterations"],
         "skip": [],
     },
+    # Truth vs Exudyn: round-off-level differences match while both are within the targets.
+    "truth_check.csv": {
+        "keys": ["geometry"],
+        "exact": ["mechanism", "status", "travels_checked"],
+        "skip": ["engine"],
+        "floor": {"max_angle_diff_rad": 1e-12, "max_wheel_center_diff_mm": 1e-9},
+    },
 }
 # Figure data: compared on all columns (row order is deterministic).
 FIGURE_DATA_GLOB = "figures/*.csv"
