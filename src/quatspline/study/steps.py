@@ -72,7 +72,7 @@ def truth_check(geometry, truth, tol, out_csv):
     """Exudyn cross-check of one geometry's truth table; see :func:`reference`."""
     import sys
 
-    from quatspline.engines.truth_check import check_truth, raise_on_failure
+    from quatspline.engines.truth_check import TruthCheckError, check_truth, raise_on_failure
 
     row, seconds = check_truth(
         geometry,
@@ -87,7 +87,11 @@ def truth_check(geometry, truth, tol, out_csv):
         f"{seconds:.3f} s",
         file=sys.stderr,
     )
-    raise_on_failure(row)
+    try:
+        raise_on_failure(row)
+    except TruthCheckError as exc:  # the job log gets the message, then the job fails
+        print(f"TruthCheckError: {exc}", file=sys.stderr)
+        raise
     write_csv(row, out_csv)
 
 
