@@ -162,6 +162,7 @@ def environment(out_json):
         ("snakemake", "snakemake"),
         ("rerun", "rerun-sdk"),
         ("quaternion", "numpy-quaternion"),
+        ("exudyn", "exudyn"),
         ("quatspline", "quatspline"),
     ):
         try:
