@@ -71,7 +71,8 @@ def test_same_convention_as_scipy_rotation_spline(hmmwv):
     assert _rel(rs(T, 1) - st.omega_space, st.omega_body) > 1e-2  # the frames do differ
 
 
-def test_independent_newton_formulation_agrees(model):
+def test_independent_newton_formulation_agrees(any_model):
+    model = any_model
     travel = np.linspace(-80.0, 80.0, 161)
     st = model.state(travel)
     rot, wc, w_s, v = newton_pose(model.geometry, travel)

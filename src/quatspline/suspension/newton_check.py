@@ -9,7 +9,11 @@ the body points are ``P = c + R (P0 - W0)``. The six equations are
 * ``|U - upper_arm_front|^2``, ``|U - upper_arm_rear|^2`` (upper arm rigid),
 * ``|T - tie_rod_inner|^2`` (tie-rod length),
 
-each equal to its design value, and ``c_z = W0_z + travel``. Newton updates
+each equal to its design value, and ``c_z = W0_z + travel``. For a MacPherson
+strut the upper-arm rows are replaced by the strut line: ``(R n_k) . (C - S) = 0``
+for two unit vectors ``n_1, n_2`` across the design strut axis (``C`` the top
+mount, ``S`` the upright's ``strut_lower``), i.e. the top mount lies on the
+strut axis carried by the upright. Newton updates
 are ``c += dc``, ``R = exp([d]x) R`` (space-frame increment ``d``). The
 assembly mode is selected by continuation from the design pose. The exact
 rates follow from the same Jacobian: ``J [dc/ds; w_s] = e_6``.
@@ -25,13 +29,28 @@ from quatspline.suspension.geometry import Geometry
 
 __all__ = ["newton_pose"]
 
-_PAIRS = (
-    ("lower_ball_joint", "lower_arm_front"),
-    ("lower_ball_joint", "lower_arm_rear"),
-    ("upper_ball_joint", "upper_arm_front"),
-    ("upper_ball_joint", "upper_arm_rear"),
-    ("tie_rod_outer", "tie_rod_inner"),
-)
+_PAIRS = {
+    "double-wishbone": (
+        ("lower_ball_joint", "lower_arm_front"),
+        ("lower_ball_joint", "lower_arm_rear"),
+        ("upper_ball_joint", "upper_arm_front"),
+        ("upper_ball_joint", "upper_arm_rear"),
+        ("tie_rod_outer", "tie_rod_inner"),
+    ),
+    "macpherson": (
+        ("lower_ball_joint", "lower_arm_front"),
+        ("lower_ball_joint", "lower_arm_rear"),
+        ("tie_rod_outer", "tie_rod_inner"),
+    ),
+}
+
+
+def _across(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors perpendicular to ``axis`` and to each other."""
+    a = axis / np.linalg.norm(axis)
+    n1 = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+    n1 /= np.linalg.norm(n1)
+    return n1, np.cross(a, n1)
 
 
 def _residual_and_jacobian(geometry: Geometry, c, mat, travel):
@@ -40,13 +59,22 @@ def _residual_and_jacobian(geometry: Geometry, c, mat, travel):
     n = c.shape[0]
     res = np.empty((n, 6))
     jac = np.zeros((n, 6, 6))
-    for row, (moving, fixed) in enumerate(_PAIRS):
+    row = -1
+    for row, (moving, fixed) in enumerate(_PAIRS[geometry.mechanism]):
         arm = mat @ (g[moving] - w0)  # P - c, (n, 3)
         d = c + arm - g[fixed]
         r0 = g[moving] - g[fixed]
         res[:, row] = np.einsum("ij,ij->i", d, d) - np.dot(r0, r0)
         jac[:, row, :3] = 2.0 * d
         jac[:, row, 3:] = 2.0 * np.cross(arm, d)
+    if geometry.mechanism == "macpherson":
+        top = g["strut_top"]
+        s = c + mat @ (g["strut_lower"] - w0)
+        for k, nk in enumerate(_across(g["strut_top"] - g["strut_lower"]), start=row + 1):
+            m = mat @ nk  # across the strut axis, carried by the upright
+            res[:, k] = np.einsum("ij,ij->i", m, top - s)
+            jac[:, k, :3] = -m
+            jac[:, k, 3:] = np.cross(m, top - c)
     res[:, 5] = c[:, 2] - (w0[2] + travel)
     jac[:, 5, 2] = 1.0
     return res, jac
