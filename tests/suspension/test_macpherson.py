@@ -6,6 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from quatspline.metrics import rotation_angle
 from quatspline.suspension import (
@@ -47,7 +49,37 @@ def test_factory_picks_the_class_from_type(all_models):
         MacPhersonStrut(load_geometry(CONFIG_DIR / "hmmwv_front.yaml"))
 
 
+def _constraint_errors(strut, travel):
+    """Largest violation (mm) of the arm circle, the tie-rod length and the strut line."""
+    g = strut.geometry
+    p = strut.pose(travel)
+    pts = p.points
+    err = []
+    for a, b in [
+        ("lower_ball_joint", "lower_arm_front"),
+        ("lower_ball_joint", "lower_arm_rear"),
+        ("tie_rod_outer", "tie_rod_inner"),
+    ]:
+        d = np.linalg.norm(pts[a] - pts[b], axis=1)
+        err.append(np.abs(d - np.linalg.norm(g[a] - g[b])).max())
+    axis = p.rotation.apply(g["strut_top"] - g["strut_lower"])
+    axis /= np.linalg.norm(axis, axis=1)[:, None]
+    r = pts["strut_top"] - pts["strut_lower"]
+    err.append(np.linalg.norm(r - np.einsum("ij,ij->i", r, axis)[:, None] * axis, axis=1).max())
+    err.append(np.abs(pts["wheel_center"][:, 2] - g["wheel_center"][2] - travel).max())
+    return max(err)
+
+
+@settings(max_examples=40, deadline=None)
+@given(u=st.floats(0.0, 1.0))
+def test_strut_constraints_over_the_whole_reachable_range(strut, u):
+    lo, hi = strut.travel_limits()
+    t = np.array([(lo + 1.0) + u * (hi - lo - 2.0)])
+    assert _constraint_errors(strut, t) <= 1e-9  # the issue's bound
+
+
 def test_strut_constraints_over_the_travel_range(strut):
+    assert _constraint_errors(strut, TRAVEL) <= 1e-9
     g = strut.geometry
     p = strut.pose(TRAVEL)
     pts = p.points
