@@ -3,6 +3,10 @@ from pathlib import Path
 
 from quatspline.study.config import geometry_path
 
+# `--config run=NAME` writes to results/NAME/ and logs/NAME/, beside the full grid's results/.
+RUN = str(config.get("run") or "")
+RESULTS = f"results/{RUN}" if RUN else "results"
+LOGS = f"logs/{RUN}" if RUN else "logs"
 GEOMETRIES = list(config["geometries"])
 NS = [int(n) for n in config["n_points"]]
 SAMPLINGS = ["constant-angle", "uniform"]
@@ -39,11 +43,11 @@ CORE = ["__init__.py", "_*.py", "basis.py", "boundary.py", "solvers.py", "spline
 
 
 def case_table(name):
-    return f"results/fits/{{geometry}}/n{{n}}/{name}.csv"
+    return f"{RESULTS}/fits/{{geometry}}/n{{n}}/{name}.csv"
 
 
 def datapoints(geometry, samplings=SAMPLINGS, ns=NS):
-    return [f"results/datapoints/{geometry}/{s}_n{n}.csv" for s in samplings for n in ns]
+    return [f"{RESULTS}/datapoints/{geometry}/{s}_n{n}.csv" for s in samplings for n in ns]
 
 
 def paper_sampling():
@@ -51,20 +55,20 @@ def paper_sampling():
 
 
 def all_outputs():
-    out = ["results/summary.csv", "results/report.md", "results/claims.csv",
-           "results/environment.json"]
-    out += [f"results/truth/{g}.csv" for g in GEOMETRIES]
-    out += [f"results/figures/{g}/{f}.{e}" for g in GEOMETRIES for f in FIGURES
+    out = [f"{RESULTS}/summary.csv", f"{RESULTS}/report.md", f"{RESULTS}/claims.csv",
+           f"{RESULTS}/environment.json"]
+    out += [f"{RESULTS}/truth/{g}.csv" for g in GEOMETRIES]
+    out += [f"{RESULTS}/figures/{g}/{f}.{e}" for g in GEOMETRIES for f in FIGURES
             for e in FIGURE_FILES]
-    out += [f"results/figures/{f}.{e}" for f in FIGURES + ["geometries"] for e in FIGURE_FILES]
-    out += [f"results/rerun/{g}_n{n}.rrd" for g in GEOMETRIES for n in NS]
+    out += [f"{RESULTS}/figures/{f}.{e}" for f in FIGURES + ["geometries"] for e in FIGURE_FILES]
+    out += [f"{RESULTS}/rerun/{g}_n{n}.rrd" for g in GEOMETRIES for n in NS]
     out += STUDY_OUTPUTS
     return out
 
 
 STUDY_OUTPUTS = [
-    "results/convergence.csv",
-    "results/convergence_orders.csv",
-    "results/robustness.csv",
-    "results/solver_study.csv",
-] + [f"results/figures/{f}.{e}" for f in ("convergence", "robustness") for e in FIGURE_FILES]
+    f"{RESULTS}/convergence.csv",
+    f"{RESULTS}/convergence_orders.csv",
+    f"{RESULTS}/robustness.csv",
+    f"{RESULTS}/solver_study.csv",
+] + [f"{RESULTS}/figures/{f}.{e}" for f in ("convergence", "robustness") for e in FIGURE_FILES]

@@ -3,7 +3,7 @@
 
 rule fit_case:
     input:
-        truth="results/truth/{geometry}.csv",
+        truth=f"{RESULTS}/truth/{{geometry}}.csv",
         datapoints=lambda w: datapoints(w.geometry, ns=[int(w.n)]),
         code=lib(*CORE, "study/case.py", "study/variants.py", "study/errors.py",
                  "study/peers.py", "study/steps.py"),
@@ -22,7 +22,7 @@ rule fit_case:
         interior=config["interior"],
         paper_method=config["paper_method"],
     log:
-        "logs/fit_case/{geometry}_n{n}.log",
+        f"{LOGS}/fit_case/{{geometry}}_n{{n}}.log",
     resources:
         mem_mb=1000,
         runtime=10,
@@ -32,10 +32,10 @@ rule fit_case:
 
 rule summary:
     input:
-        [f"results/fits/{g}/n{n}/summary.csv" for g in GEOMETRIES for n in NS],
+        [f"{RESULTS}/fits/{g}/n{n}/summary.csv" for g in GEOMETRIES for n in NS],
     output:
-        report("results/summary.csv", category="Tables", caption="../report/summary.rst"),
+        report(f"{RESULTS}/summary.csv", category="Tables", caption="../report/summary.rst"),
     log:
-        "logs/summary.log",
+        f"{LOGS}/summary.log",
     script:
         "../scripts/summary.py"

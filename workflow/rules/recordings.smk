@@ -8,9 +8,9 @@ rule recording:
         errors=case_table("errors"),
         code=lib("study/recording.py", "suspension/*.py"),
     output:
-        "results/rerun/{geometry}_n{n}.rrd",
+        f"{RESULTS}/rerun/{{geometry}}_n{{n}}.rrd",
     log:
-        "logs/rerun/{geometry}_n{n}.log",
+        f"{LOGS}/rerun/{{geometry}}_n{{n}}.log",
     resources:
         mem_mb=1000,
         runtime=5,

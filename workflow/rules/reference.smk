@@ -6,9 +6,9 @@ rule reference:
         geometry=lambda w: str(geometry_path(config, w.geometry)),
         code=lib("suspension/*.py", "study/steps.py", "study/plotting.py"),
     output:
-        truth="results/truth/{geometry}.csv",
+        truth=f"{RESULTS}/truth/{{geometry}}.csv",
         datapoints=[
-            f"results/datapoints/{{geometry}}/{s}_n{n}.csv" for s in SAMPLINGS for n in NS
+            f"{RESULTS}/datapoints/{{geometry}}/{s}_n{n}.csv" for s in SAMPLINGS for n in NS
         ],
     params:
         travel_range=config["travel_range"],
@@ -17,7 +17,7 @@ rule reference:
         n_points=NS,
         rtol=config["constant_angle_rtol"],
     log:
-        "logs/reference/{geometry}.log",
+        f"{LOGS}/reference/{{geometry}}.log",
     resources:
         mem_mb=1000,
         runtime=5,

@@ -3,34 +3,34 @@
 
 rule environment:
     output:
-        "results/environment.json",
+        f"{RESULTS}/environment.json",
     log:
-        "logs/environment.log",
+        f"{LOGS}/environment.log",
     script:
         "../scripts/environment.py"
 
 
 rule report:
     input:
-        summary="results/summary.csv",
+        summary=f"{RESULTS}/summary.csv",
         claims=config["claims"],
-        errors=[f"results/fits/{g}/n{n}/errors.csv" for g in GEOMETRIES for n in NS],
+        errors=[f"{RESULTS}/fits/{g}/n{n}/errors.csv" for g in GEOMETRIES for n in NS],
         datapoints=[
-            f"results/datapoints/{g}/{paper_sampling()}_n{n}.csv" for g in GEOMETRIES for n in NS
+            f"{RESULTS}/datapoints/{g}/{paper_sampling()}_n{n}.csv" for g in GEOMETRIES for n in NS
         ],
-        environment="results/environment.json",
-        orders="results/convergence_orders.csv",
-        robustness="results/robustness.csv",
-        solver_study="results/solver_study.csv",
+        environment=f"{RESULTS}/environment.json",
+        orders=f"{RESULTS}/convergence_orders.csv",
+        robustness=f"{RESULTS}/robustness.csv",
+        solver_study=f"{RESULTS}/solver_study.csv",
         code=lib("study/claims.py", "study/report.py", "study/steps.py"),
     output:
-        report=report("results/report.md", category="Tables", caption="../report/report.rst"),
-        claims=report("results/claims.csv", category="Tables", caption="../report/claims.rst"),
+        report=report(f"{RESULTS}/report.md", category="Tables", caption="../report/report.rst"),
+        claims=report(f"{RESULTS}/claims.csv", category="Tables", caption="../report/claims.rst"),
     params:
         config=config,
         cases=[[g, n] for g in GEOMETRIES for n in NS],
     log:
-        "logs/report.log",
+        f"{LOGS}/report.log",
     script:
         "../scripts/report.py"
 

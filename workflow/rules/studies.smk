@@ -7,18 +7,18 @@ rule convergence:
         code=lib(*CORE, "study/convergence.py", "study/methods.py", "study/peers.py",
                  "study/errors.py", "suspension/*.py"),
     output:
-        table="results/convergence.csv",
-        orders="results/convergence_orders.csv",
-        figure=report("results/figures/convergence.png", category="Figures",
+        table=f"{RESULTS}/convergence.csv",
+        orders=f"{RESULTS}/convergence_orders.csv",
+        figure=report(f"{RESULTS}/figures/convergence.png", category="Figures",
                       caption="../report/convergence.rst"),
-        extra=["results/figures/convergence.pdf", "results/figures/convergence.csv"],
+        extra=[f"{RESULTS}/figures/convergence.pdf", f"{RESULTS}/figures/convergence.csv"],
     params:
         n_points=config["convergence"]["n_points"],
         travel_range=config["travel_range"],
         n_samples=config["convergence"]["samples"],
         interior=config["interior"],
     log:
-        "logs/studies/convergence.log",
+        f"{LOGS}/studies/convergence.log",
     resources:
         mem_mb=2000,
         runtime=10,
@@ -30,14 +30,14 @@ rule robustness:
     input:
         code=lib(*CORE, "study/robustness.py", "study/solver_study.py"),
     output:
-        table="results/robustness.csv",
-        figure=report("results/figures/robustness.png", category="Figures",
+        table=f"{RESULTS}/robustness.csv",
+        figure=report(f"{RESULTS}/figures/robustness.png", category="Figures",
                       caption="../report/robustness.rst"),
-        extra=["results/figures/robustness.pdf", "results/figures/robustness.csv"],
+        extra=[f"{RESULTS}/figures/robustness.pdf", f"{RESULTS}/figures/robustness.csv"],
     params:
         **config["robustness"],
     log:
-        "logs/studies/robustness.log",
+        f"{LOGS}/studies/robustness.log",
     resources:
         mem_mb=2000,
         runtime=10,
@@ -47,15 +47,15 @@ rule robustness:
 
 rule solver_study:
     input:
-        summary="results/summary.csv",
-        diagnostics=[f"results/fits/{g}/n{n}/diagnostics.csv" for g in GEOMETRIES for n in NS],
+        summary=f"{RESULTS}/summary.csv",
+        diagnostics=[f"{RESULTS}/fits/{g}/n{n}/diagnostics.csv" for g in GEOMETRIES for n in NS],
         code=lib("study/solver_study.py"),
     output:
-        report("results/solver_study.csv", category="Tables", caption="../report/solver_study.rst"),
+        report(f"{RESULTS}/solver_study.csv", category="Tables", caption="../report/solver_study.rst"),
     params:
         cases=[[g, n] for g in GEOMETRIES for n in NS],
     log:
-        "logs/studies/solver_study.log",
+        f"{LOGS}/studies/solver_study.log",
     script:
         "../scripts/solver_study.py"
 
@@ -66,9 +66,9 @@ rule run_benchmarks:
         code=lib(*CORE),
         tests="tests/benchmarks",
     output:
-        "results/benchmarks/benchmarks.json",
+        f"{RESULTS}/benchmarks/benchmarks.json",
     log:
-        "logs/studies/benchmarks.log",
+        f"{LOGS}/studies/benchmarks.log",
     threads: 2  # the whole machine, so nothing else runs beside the timings
     resources:
         runtime=30,
@@ -79,11 +79,11 @@ rule run_benchmarks:
 
 rule benchmarks:
     input:
-        "results/benchmarks/benchmarks.json",
+        f"{RESULTS}/benchmarks/benchmarks.json",
     output:
-        table="results/benchmarks.csv",
-        figure=multiext("results/figures/benchmarks", ".png", ".pdf", ".csv"),
+        table=f"{RESULTS}/benchmarks.csv",
+        figure=multiext(f"{RESULTS}/figures/benchmarks", ".png", ".pdf", ".csv"),
     log:
-        "logs/studies/benchmarks_table.log",
+        f"{LOGS}/studies/benchmarks_table.log",
     script:
         "../scripts/benchmarks.py"

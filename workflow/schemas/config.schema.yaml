@@ -3,6 +3,12 @@ title: quatspline study configuration
 type: object
 additionalProperties: false
 properties:
+  run:
+    type: string
+    pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    description: >
+      name of a partial or variant run; its outputs go to results/{run}/ (and logs/{run}/)
+      instead of results/, so a partial run never overwrites the full grid
   geometry_dir: {type: string, description: folder with the geometry YAML files}
   geometries:
     type: array

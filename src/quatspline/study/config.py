@@ -9,7 +9,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["check_config", "check_yaml", "geometry_path"]
+__all__ = ["RESERVED_RUN_NAMES", "check_config", "check_yaml", "geometry_path"]
+
+# Folders of results/ that a `run` name (results/{run}/) must not shadow.
+RESERVED_RUN_NAMES = frozenset(
+    {"truth", "datapoints", "fits", "figures", "rerun", "benchmarks", "design", "tables"}
+)
 
 
 def check_yaml(path) -> None:
@@ -43,6 +48,12 @@ def check_config(config: dict, base: str | Path = ".") -> None:
     from quatspline.suspension import DoubleWishbone, load_geometry
 
     base = Path(base)
+    run = config.get("run")
+    if run in RESERVED_RUN_NAMES:
+        raise ValueError(
+            f"config key 'run': {run!r} is a folder of the full grid's results/; choose another "
+            f"name (not one of {sorted(RESERVED_RUN_NAMES)})"
+        )
     lo, hi = config["travel_range"]
     if not lo < hi:
         raise ValueError(f"config key 'travel_range': need min < max, got [{lo}, {hi}]")

@@ -1,0 +1,7 @@
+"""``python -m quatspline``: the ``quatspline`` command."""
+
+import sys
+
+from quatspline.cli import main
+
+sys.exit(main())
