@@ -1,13 +1,26 @@
-# Cluster profile (snakemake-executor-plugin-slurm, `pip install -c constraints.txt -e ".[slurm]"`).
-# Use: snakemake --workflow-profile workflow/profiles/slurm
+# Cluster profile for snakemake-executor-plugin-slurm (README.md, "On a Slurm cluster").
+# Install: pip install -c constraints.txt -e ".[study,slurm]"
+# Use:     snakemake --workflow-profile workflow/profiles/slurm
 # Local runs need no profile: snakemake --cores 2.
+#
+# No partition or account is set here: jobs go to the cluster's default partition, and the
+# plugin submits without an account when it cannot guess one. Set them for your cluster with
+# slurm_partition / slurm_account under default-resources below, or on the command line
+# (--default-resources replaces this whole block, so repeat its entries; see README.md).
 executor: slurm
 jobs: 100
-latency-wait: 60
-retries: 1
+latency-wait: 60          # s to wait for outputs to appear on the shared filesystem
 printshellcmds: true
+
+# Job status by squeue: answers with and without Slurm accounting (sacct fails when
+# AccountingStorageType is accounting_storage/none, and the run then never ends). squeue lists
+# finished jobs for MinJobAge (Slurm's default 300 s), far longer than the check interval.
+slurm-status-command: squeue
+# The jobs take seconds: first check 5 s after a submission (plugin default 40 s); the interval
+# grows by 10 s per check with nothing finished (at most 180 s) and drops back when one does.
+slurm-init-seconds-before-status-checks: 5
+
 default-resources:
-  slurm_partition: "compute"   # set to your cluster's partition
   mem_mb: 1000
   runtime: 10                  # minutes
   cpus_per_task: 1
