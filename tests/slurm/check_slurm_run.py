@@ -68,6 +68,8 @@ def check_jobs(log_text):
     """Problems with the Slurm submission of the run's jobs (empty list: none)."""
     local, remote, submitted = jobs_of_log(log_text)
     run_id = RUN_ID.search(log_text)
+    if local and not remote:
+        return ["every rule ran as a local rule: nothing was submitted to Slurm"]
     if not remote or not run_id:
         return ["the Snakemake log shows no rule jobs or no SLURM run ID: not the expected format"]
     problems = []

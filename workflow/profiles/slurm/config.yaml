@@ -3,10 +3,11 @@
 # Use:     snakemake --workflow-profile workflow/profiles/slurm
 # Local runs need no profile: snakemake --cores 2.
 #
-# No partition or account is set here: jobs go to the cluster's default partition, and the
-# plugin submits without an account when it cannot guess one. Set them for your cluster with
-# slurm_partition / slurm_account under default-resources below, or on the command line
-# (--default-resources replaces this whole block, so repeat its entries; see README.md).
+# No partition or account is set here: jobs go to the cluster's default partition with your
+# default account. Set them for your cluster with slurm_partition / slurm_account under
+# default-resources below, or on the command line (--default-resources replaces this whole
+# block and --set-resources the set-resources block, so repeat their entries; see README.md).
+# The jobs need the clone and its .venv on a filesystem shared with the compute nodes.
 executor: slurm
 jobs: 100
 latency-wait: 60          # s to wait for outputs to appear on the shared filesystem
@@ -22,8 +23,7 @@ slurm-init-seconds-before-status-checks: 5
 
 default-resources:
   mem_mb: 1000
-  runtime: 10                  # minutes
-  cpus_per_task: 1
+  runtime: 10                  # minutes; CPUs per job = the rule's threads
 set-resources:
   convergence:
     mem_mb: 4000
