@@ -25,6 +25,7 @@ COMPARED = {".csv", ".png", ".pdf", ".md", ".json"}
 
 JOB = re.compile(r"^(local)?rule (\w+):\n(?:    .*\n)*?    jobid: (\d+)$", re.M)
 RUN_ID = re.compile(r"^SLURM run ID: (\S+)$", re.M)
+FINISHED = re.compile(r"^\[(.+)\]\nFinished jobid: (\d+) ", re.M)
 SUBMITTED = re.compile(
     r"^Job (\d+) has been submitted with SLURM jobid (\d+) \(log: (.+)\)\.$", re.M
 )
@@ -43,13 +44,15 @@ def jobs_of_log(text):
 
 
 def slurm_states(run_id):
-    """{slurm job id: state} of the run's jobs (Slurm job name = the plugin's run ID), from
-    sacct where accounting answers, else from squeue --states=all (finished jobs stay listed
-    for MinJobAge, 300 s by default)."""
+    """{slurm job id: (state, start, end)} of the run's jobs (job name = the plugin's run ID).
+
+    From sacct where accounting answers, else from squeue --states=all (which lists finished
+    jobs for MinJobAge, 300 s by default).
+    """
     since = f"{datetime.now() - timedelta(days=1):%Y-%m-%dT%H:%M}"
     sacct = subprocess.run(
         ["sacct", "-X", "--noheader", "--parsable2", "--starttime", since, "--name", run_id,
-         "--format=JobIDRaw,State"],
+         "--format=JobIDRaw,State,Start,End"],
         capture_output=True, text=True,
     )
     if sacct.returncode == 0:
@@ -57,11 +60,22 @@ def slurm_states(run_id):
     else:
         source = "squeue"
         out = subprocess.run(
-            ["squeue", "--states=all", "--noheader", "--name", run_id, "--format=%i|%T"],
+            ["squeue", "--states=all", "--noheader", "--name", run_id, "--format=%i|%T|%S|%e"],
             capture_output=True, text=True, check=True,
         ).stdout
-    states = dict(line.strip().split("|", 1) for line in out.splitlines() if line.strip())
+    states = {}
+    for line in out.splitlines():
+        if line.strip():
+            job, state, start, end = line.strip().split("|")
+            states[job] = (state, *(_time(t, "%Y-%m-%dT%H:%M:%S") for t in (start, end)))
     return source, states
+
+
+def _time(text, fmt):
+    try:
+        return datetime.strptime(text, fmt)
+    except ValueError:
+        return None
 
 
 def check_jobs(log_text):
@@ -72,23 +86,33 @@ def check_jobs(log_text):
         return ["every rule ran as a local rule: nothing was submitted to Slurm"]
     if not remote or not run_id:
         return ["the Snakemake log shows no rule jobs or no SLURM run ID: not the expected format"]
-    problems = []
+    problems, waits = [], []
     source, states = slurm_states(run_id.group(1))
+    finished = {
+        m.group(2): _time(m.group(1), "%a %b %d %H:%M:%S %Y") for m in FINISHED.finditer(log_text)
+    }
     for job, rule in sorted(remote.items(), key=lambda kv: int(kv[0])):
         if job not in submitted:
             problems.append(f"rule {rule} (job {job}) was not submitted to Slurm")
             continue
         slurm_id, slurm_log = submitted[job]
-        state = states.get(slurm_id, f"not a job of this run in {source}")
+        state, start, end = states.get(slurm_id, (f"not a job of this run in {source}", None, None))
         if state != "COMPLETED":
             problems.append(f"rule {rule}: Slurm job {slurm_id} is {state}")
         if not (slurm_log.is_file() and f"rule_{rule}" in slurm_log.parts):
             problems.append(f"rule {rule}: no Slurm log {slurm_log}")
-        print(f"  {rule:18s} Slurm job {slurm_id:>5s} {state} ({source})")
+        timing = ""
+        if start and end and finished.get(job):
+            waits.append((finished[job] - end).total_seconds())
+            timing = f", ran {(end - start).total_seconds():.0f} s, seen {waits[-1]:.0f} s later"
+        print(f"  {rule:18s} Slurm job {slurm_id:>5s} {state} ({source}){timing}")
     extra = set(submitted) - set(remote)
     if extra:
         problems.append(f"jobs submitted that the log does not name as rule jobs: {extra}")
     print(f"  local rules (not submitted): {', '.join(sorted(local))}")
+    if waits:
+        print(f"  from a job's end to Snakemake's notice: mean {sum(waits) / len(waits):.1f} s,"
+              f" max {max(waits):.0f} s (status checks)")
     return problems
 
 
