@@ -22,6 +22,8 @@ finish() {
   exit "$rc"
 }
 trap finish EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM   # so that Slurm is stopped on these too
 
 # The README's cluster install line, into the existing venv.
 . .venv/bin/activate
