@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Slurm profile on a real Slurm (run by .ci/run; needs root, apt and the repository's .venv).
 # Starts a single-node Slurm with ../shared/tools/local-slurm.sh (next to the clone; override
-# with LOCAL_SLURM=path; ACCOUNTING=1 adds slurmdbd), runs the small grid tests/slurm/small.yaml
+# with LOCAL_SLURM=path; ACCOUNTING=1 adds slurmdbd; SLURM_ARGS adds options), runs the small grid tests/slurm/small.yaml
 # once locally and once through `--workflow-profile workflow/profiles/slurm`, each in its own
 # copy of the tracked files, checks that the rules ran as Slurm jobs and that the results equal
 # the local run's (fit_seconds aside; tests/slurm/check_slurm_run.py), and stops Slurm again.
@@ -9,6 +9,7 @@ set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 LOCAL_SLURM=${LOCAL_SLURM:-$REPO/../shared/tools/local-slurm.sh}
 SLURM_TIMEOUT=${SLURM_TIMEOUT:-300}   # s; a run whose status checks never answer would hang
+SLURM_ARGS=${SLURM_ARGS:-}            # extra options for the Slurm run, e.g. --slurm-status-command sacct
 cd "$REPO"
 [ -x .venv/bin/python ] || { echo "slurm test: no .venv in $REPO (run the README's set-up first)" >&2; exit 1; }
 [ -f "$LOCAL_SLURM" ] || { echo "slurm test: $LOCAL_SLURM not found" >&2; exit 1; }
@@ -54,10 +55,11 @@ grid="$REPO/tests/slurm/small.yaml"
   || { tail -n 40 "$work/local.log" >&2; echo "slurm test: the local run failed" >&2; exit 1; }
 t2=$(date +%s)
 
-# The profile as shipped; only the Slurm logs of successful jobs are kept for the check.
+# The profile as shipped; the Slurm logs of successful jobs are kept for the check.
+# shellcheck disable=SC2086
 if ! (cd "$work/slurm" && timeout -k 10 "$SLURM_TIMEOUT" snakemake \
       --workflow-profile workflow/profiles/slurm --configfile "$grid" \
-      --slurm-keep-successful-logs > "$work/slurm.log" 2>&1); then
+      --slurm-keep-successful-logs $SLURM_ARGS > "$work/slurm.log" 2>&1); then
   tail -n 40 "$work/slurm.log" >&2
   echo "slurm test: the run through workflow/profiles/slurm failed or did not end" \
        "within $SLURM_TIMEOUT s" >&2
@@ -66,5 +68,5 @@ fi
 t3=$(date +%s)
 
 python tests/slurm/check_slurm_run.py "$work/slurm.log" "$work/slurm" "$work/local"
-echo "slurm test (ACCOUNTING=${ACCOUNTING:-0}): Slurm up $((t1 - t0)) s," \
+echo "slurm test (ACCOUNTING=${ACCOUNTING:-0}${SLURM_ARGS:+, $SLURM_ARGS}): Slurm up $((t1 - t0)) s," \
      "local run $((t2 - t1)) s, Slurm run $((t3 - t2)) s"
