@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The Slurm profile on a real Slurm (run by .ci/run; needs root, apt and the repository's .venv).
 # Starts a single-node Slurm with ../shared/tools/local-slurm.sh (next to the clone; override
-# with LOCAL_SLURM=path; ACCOUNTING=1 adds slurmdbd; SLURM_ARGS adds options), runs the small grid tests/slurm/small.yaml
-# once locally and once through `--workflow-profile workflow/profiles/slurm`, each in its own
-# copy of the tracked files, checks that the rules ran as Slurm jobs and that the results equal
-# the local run's (fit_seconds aside; tests/slurm/check_slurm_run.py), and stops Slurm again.
+# with LOCAL_SLURM=path; ACCOUNTING=1 adds slurmdbd; SLURM_ARGS adds options to the Slurm run),
+# runs the small grid tests/slurm/small.yaml once locally and once through
+# `--workflow-profile workflow/profiles/slurm`, each in its own copy of the tracked files,
+# checks that the rules ran as Slurm jobs and that the results equal the local run's
+# (fit_seconds aside; tests/slurm/check_slurm_run.py), and stops Slurm again.
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 LOCAL_SLURM=${LOCAL_SLURM:-$REPO/../shared/tools/local-slurm.sh}
