@@ -10,7 +10,7 @@ set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 LOCAL_SLURM=${LOCAL_SLURM:-$REPO/../shared/tools/local-slurm.sh}
 SLURM_TIMEOUT=${SLURM_TIMEOUT:-300}   # s; a run whose status checks never answer would hang
-SLURM_ARGS=${SLURM_ARGS:-}            # extra options for the Slurm run, e.g. --slurm-status-command sacct
+SLURM_ARGS=${SLURM_ARGS:-}            # extra Slurm-run options: --slurm-status-command sacct
 cd "$REPO"
 [ -x .venv/bin/python ] || { echo "slurm test: no .venv in $REPO (run the README's set-up first)" >&2; exit 1; }
 [ -f "$LOCAL_SLURM" ] || { echo "slurm test: $LOCAL_SLURM not found" >&2; exit 1; }
