@@ -46,3 +46,17 @@ robustness:
   seeds: [0, 1]
 
 claims: paper/claims.yaml
+
+# Look-up table design for a tolerance (quatspline.design): the smallest certified table
+# per strategy x end condition x tolerance, on every geometry. The paper's method is
+# constant-angle points with boundary paper. `skip`: (strategy, boundary) pairs left out
+# of the pipeline (python-adaptive's points with the paper's ends need ~4000 points and
+# ~30 s at 1e-9 rad; the library designs them). Boundary natural behaves like paper.
+design:
+  tolerances: [1.0e-5, 1.0e-6, 1.0e-7, 1.0e-8, 1.0e-9]   # rad, max angle error
+  strategies: [uniform, constant-angle, end-refined, equidistributed, adaptive]
+  boundaries: [paper, clamped, not-a-knot]
+  skip: [[adaptive, paper]]
+  figure_tol: 1.0e-7       # rad: the tables and errors of design_errors
+  max_n: 6000              # largest table searched
+  error_samples: 2000      # travels of results/design/{geometry}_errors.csv

@@ -63,6 +63,7 @@ def all_outputs():
     out += [f"{RESULTS}/figures/{f}.{e}" for f in FIGURES + ["geometries"] for e in FIGURE_FILES]
     out += [f"{RESULTS}/rerun/{g}_n{n}.rrd" for g in GEOMETRIES for n in NS]
     out += STUDY_OUTPUTS
+    out += DESIGN_OUTPUTS
     return out
 
 
@@ -72,3 +73,12 @@ STUDY_OUTPUTS = [
     f"{RESULTS}/robustness.csv",
     f"{RESULTS}/solver_study.csv",
 ] + [f"{RESULTS}/figures/{f}.{e}" for f in ("convergence", "robustness") for e in FIGURE_FILES]
+
+# Look-up table design (workflow/rules/design.smk), when the config has a `design:` block.
+DESIGN_OUTPUTS = (
+    [f"{RESULTS}/design/{g}{s}.csv" for g in GEOMETRIES for s in ("", "_tables", "_errors")]
+    + [f"{RESULTS}/figures/{f}.{e}" for f in ("design_points_vs_tolerance", "design_errors")
+       for e in FIGURE_FILES]
+    if config.get("design")
+    else []
+)

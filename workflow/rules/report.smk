@@ -22,7 +22,8 @@ rule report:
         orders=f"{RESULTS}/convergence_orders.csv",
         robustness=f"{RESULTS}/robustness.csv",
         solver_study=f"{RESULTS}/solver_study.csv",
-        code=lib("study/claims.py", "study/report.py", "study/steps.py"),
+        design=[f"{RESULTS}/design/{g}.csv" for g in GEOMETRIES] if config.get("design") else [],
+        code=lib("study/claims.py", "study/report.py", "study/steps.py", "study/design.py"),
     output:
         report=report(f"{RESULTS}/report.md", category="Tables", caption="../report/report.rst"),
         claims=report(f"{RESULTS}/claims.csv", category="Tables", caption="../report/claims.rst"),

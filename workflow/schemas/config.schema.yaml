@@ -100,6 +100,39 @@ properties:
         minItems: 1
         items: {type: integer, minimum: 0}
     required: [steps_deg, spacing_ratios, n, seeds]
+  design:
+    type: object
+    additionalProperties: false
+    description: look-up table design for a tolerance (quatspline.design)
+    properties:
+      tolerances:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0}
+      strategies:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [uniform, constant-angle, end-refined, equidistributed, adaptive]}
+      boundaries:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [paper, natural, clamped, not-a-knot]}
+      skip:
+        type: array
+        items:
+          type: array
+          minItems: 2
+          maxItems: 2
+          prefixItems:
+            - {enum: [uniform, constant-angle, end-refined, equidistributed, adaptive]}
+            - {enum: [paper, natural, clamped, not-a-knot]}
+      figure_tol: {type: number, exclusiveMinimum: 0}
+      max_n: {type: integer, minimum: 4}
+      error_samples: {type: integer, minimum: 10}
+    required: [tolerances, strategies, boundaries, skip, figure_tol, max_n, error_samples]
   claims: {type: string}
 required: [geometry_dir, geometries, paper_geometry, travel_range, truth_samples, n_points,
            constant_angle_rtol, variants, boundaries, solvers, tol, max_iter, paper_method,

@@ -219,9 +219,7 @@ class AdaptiveSampler:
         adaptive, loss = _require_adaptive()
         self._source = source
         self._q0 = source.quat(np.array([source.t0]))[0]
-        self._learner = adaptive.Learner1D(
-            None, (source.t0, source.t1), loss_per_interval=loss()
-        )
+        self._learner = adaptive.Learner1D(None, (source.t0, source.t1), loss_per_interval=loss())
         self._order: list[float] = []
 
     def _values(self, t: np.ndarray) -> np.ndarray:

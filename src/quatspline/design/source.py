@@ -66,7 +66,9 @@ class Source:
 
     def __init__(self, function, travel_range, rate=None):
         if not callable(function):
-            raise ValueError(f"source must be callable (travel array -> Rotation), got {function!r}")
+            raise ValueError(
+                f"source must be callable (travel array -> Rotation), got {function!r}"
+            )
         if rate is not None and not callable(rate):
             raise ValueError(f"rate must be callable (travel array -> (N, 3)), got {rate!r}")
         self.t0, self.t1 = check_range(travel_range)

@@ -154,8 +154,9 @@ class Designer:
         kw = {}
         if boundary == "clamped":
             kw["start_rate"], kw["end_rate"] = self.end_rates()
-        return QuaternionBSpline(travel, Rotation.from_quat(quat), boundary=boundary,
-                                 solver="newton", **kw)
+        return QuaternionBSpline(
+            travel, Rotation.from_quat(quat), boundary=boundary, solver="newton", **kw
+        )
 
     def _certified(self, travel, boundary) -> _Candidate:
         quat = self.source.quat(travel)
@@ -198,9 +199,7 @@ class Designer:
         near = [m for (s, b, m) in self._cache if s == "equidistributed" and b == boundary]
         if near:
             ref = self._cache[("equidistributed", boundary, min(near, key=lambda m: abs(m - n)))]
-            travel = placement.equidistribute(
-                ref.travel, ref.certificate.interval_max, order, n=n
-            )
+            travel = placement.equidistribute(ref.travel, ref.certificate.interval_max, order, n=n)
             best = cand = self._certified(travel, boundary)
         else:
             best = cand = self.candidate("constant-angle", boundary, n)
@@ -228,8 +227,11 @@ class Designer:
             c = self.candidate(strategy, boundary, n)
             return c.certificate.max_error, c
 
-        known = {n: c.certificate.max_error for (s, b, n), c in self._cache.items()
-                 if s == strategy and b == boundary}
+        known = {
+            n: c.certificate.max_error
+            for (s, b, n), c in self._cache.items()
+            if s == strategy and b == boundary
+        }
         start = _start_from(known, tol) or 17
         n, cand, history = smallest_n(
             evaluate,

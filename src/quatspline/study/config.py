@@ -87,6 +87,17 @@ def check_config(config: dict, base: str | Path = ".") -> None:
         raise ValueError(
             f"config key 'n_points': boundary 'not-a-knot' needs n >= 4, got n = {min(ns)}"
         )
+    design = config.get("design")
+    if design:
+        skipped = {tuple(p) for p in design["skip"]}
+        if not {"constant-angle"} <= set(design["strategies"]) or "paper" not in design[
+            "boundaries"
+        ] or ("constant-angle", "paper") in skipped:
+            raise ValueError(
+                "config key 'design': the paper's method (strategy constant-angle, boundary "
+                "paper) must be in the grid and not skipped; the figures and the report "
+                "compare every design with it"
+            )
     first, last = config["interior"]["first"], config["interior"]["last_from_end"]
     if min(config["n_points"]) - last <= first:
         raise ValueError(

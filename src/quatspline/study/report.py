@@ -11,7 +11,13 @@ import json
 import numpy as np
 import pandas as pd
 
-__all__ = ["markdown_table", "write_report", "convergence_statement", "robustness_pivot"]
+__all__ = [
+    "markdown_table",
+    "write_report",
+    "convergence_statement",
+    "robustness_pivot",
+    "design_section",
+]
 
 _MARK = {"reproduced": "**reproduced**", "partly": "*partly*", "not": "not reproduced"}
 
@@ -257,3 +263,37 @@ def _end_condition_note(s_geo: pd.DataFrame, pm: dict) -> str:
         "that is why the error is not constant inside the interval and why it falls only "
         "slowly with n."
     )
+
+
+def design_section(results: pd.DataFrame, figure_tol: float) -> tuple[str, pd.DataFrame]:
+    """The report's design section: an intro with the factor in a sentence, and a table.
+
+    ``results`` are the design study's ``results/design/{geometry}.csv`` rows
+    (:func:`quatspline.study.design.factor_table` compares each tol's best design
+    with the paper's method).
+    """
+    from quatspline.study.design import factor_table
+
+    f = factor_table(results)
+    at = f[np.isclose(f.tol_rad, figure_tol, rtol=1e-12, atol=0.0)]
+    parts = [
+        f"{r.geometry} {r.paper_n} -> {r.best_n} ({r.best_strategy}, {r.best_boundary}, "
+        f"{r.factor:.0f}x)"
+        for r in at.itertuples()
+    ]
+    lo, hi = f.factor.min(), f.factor.max()
+    tols = sorted(f.tol_rad.unique())
+    intro = (
+        f"Smallest look-up table whose spline stays within tol of the exact orientation on "
+        f"the whole travel range (max error certified interval by interval, "
+        f"`quatspline.design`). The paper's method is constant-angle points with its end "
+        f"conditions (eq. 17/19). At tol = {figure_tol:.0e} rad the best design needs "
+        f"{at.factor.min():.0f} to {at.factor.max():.0f} times fewer points than the paper's "
+        f"method: {'; '.join(parts)}. From {tols[-1]:.0e} to {tols[0]:.0e} rad the factor "
+        f"ranges from {lo:.0f} to {hi:.0f}. Per strategy and end condition: "
+        "results/design/{geometry}.csv."
+    )
+    table = f.rename(columns={"tol_rad": "tol (rad)", "paper_n": "n, paper's method",
+                              "best_n": "n, best", "best_strategy": "strategy",
+                              "best_boundary": "boundary"})
+    return intro, table

@@ -210,12 +210,14 @@ def report(
     out_md,
     out_claims_csv,
     extra_tables=None,
+    design_csvs=(),
 ):
     """Claims verdicts (``out_claims_csv``) and ``results/report.md``.
 
     ``error_csvs`` and ``datapoint_csvs`` map ``(geometry, n)`` to the case's
     errors and the paper method's data points; ``extra_tables`` maps a section
-    title to ``(intro, csv path)`` for tables of the further studies.
+    title to ``(intro, csv path)`` for tables of the further studies;
+    ``design_csvs`` are the design study's ``results/design/{geometry}.csv``.
     """
     import yaml
 
@@ -268,6 +270,13 @@ def report(
             ),
             **extra,
         }
+    if design_csvs:
+        from quatspline.study.report import design_section
+
+        results = pd.concat([pd.read_csv(p) for p in design_csvs], ignore_index=True)
+        extra["Look-up table design for a tolerance"] = design_section(
+            results, float(config["design"]["figure_tol"])
+        )
     with open(environment_json, encoding="utf-8") as fh:
         env = json.load(fh)
     write_report(out_md, verdicts, summary, config, env, extra)

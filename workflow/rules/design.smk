@@ -1,0 +1,43 @@
+# Look-up table design for a tolerance (quatspline.design): one job per geometry, then
+# the two figures over all geometries. Config block `design:`.
+
+
+rule design:
+    input:
+        geometry=lambda w: str(geometry_path(config, w.geometry)),
+        code=lib(*CORE, "design/*.py", "suspension/*.py", "study/design.py", "study/plotting.py"),
+    output:
+        results=f"{RESULTS}/design/{{geometry}}.csv",
+        tables=f"{RESULTS}/design/{{geometry}}_tables.csv",
+        errors=f"{RESULTS}/design/{{geometry}}_errors.csv",
+    params:
+        travel_range=config["travel_range"],
+        design=config.get("design"),
+    log:
+        f"{LOGS}/design/{{geometry}}.log",
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/design.py"
+
+
+rule design_figures:
+    input:
+        results=[f"{RESULTS}/design/{g}.csv" for g in GEOMETRIES],
+        errors=[f"{RESULTS}/design/{g}_errors.csv" for g in GEOMETRIES],
+        tables=[f"{RESULTS}/design/{g}_tables.csv" for g in GEOMETRIES],
+        code=lib("study/design_figures.py", "study/plotting.py", "study/*.mplstyle"),
+    output:
+        points=report(f"{RESULTS}/figures/design_points_vs_tolerance.png", category="Figures",
+                      caption="../report/design_points_vs_tolerance.rst"),
+        points_extra=[f"{RESULTS}/figures/design_points_vs_tolerance.{e}" for e in ("pdf", "csv")],
+        errors=report(f"{RESULTS}/figures/design_errors.png", category="Figures",
+                      caption="../report/design_errors.rst"),
+        errors_extra=[f"{RESULTS}/figures/design_errors.{e}" for e in ("pdf", "csv")],
+    params:
+        figure_tol=config.get("design", {}).get("figure_tol"),
+    log:
+        f"{LOGS}/design/figures.log",
+    script:
+        "../scripts/design_figures.py"
