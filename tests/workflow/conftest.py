@@ -36,6 +36,15 @@ SMALL = dict(
     truth_samples=120,
     convergence={"geometry": "hmmwv_front", "n_points": [9, 17, 33], "samples": 400},
     robustness={"steps_deg": [10, 170], "spacing_ratios": [1, 10], "n": 8, "seeds": [0]},
+    design={
+        "tolerances": [1e-5, 1e-7],
+        "strategies": ["constant-angle", "equidistributed"],
+        "boundaries": ["paper", "clamped"],
+        "skip": [],
+        "figure_tol": 1e-7,
+        "max_n": 2000,
+        "error_samples": 200,
+    },
 )
 
 

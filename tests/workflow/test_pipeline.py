@@ -148,3 +148,41 @@ def test_one_variant_alone_through_a_target(tmp_path):
         ["uniform-index", "not-a-knot", "newton"]
     ]
     assert bool(s.converged.iloc[0])
+
+
+def test_small_run_writes_the_design_study(small_run):
+    for g in SMALL["geometries"]:
+        res = pd.read_csv(small_run / f"results/design/{g}.csv")
+        assert list(res.columns) == [
+            "geometry",
+            "strategy",
+            "boundary",
+            "tol_rad",
+            "n",
+            "max_err_rad",
+        ]
+        assert len(res) == 2 * 2 * 2 and (res.max_err_rad <= res.tol_rad).all()
+        tables = pd.read_csv(small_run / f"results/design/{g}_tables.csv")
+        assert list(tables.columns) == [
+            "geometry",
+            "strategy",
+            "boundary",
+            "tol_rad",
+            "n",
+            "travel_mm",
+        ]
+        errors = pd.read_csv(small_run / f"results/design/{g}_errors.csv")
+        assert list(errors.columns) == [
+            "geometry",
+            "strategy",
+            "boundary",
+            "tol_rad",
+            "travel_mm",
+            "err_rad",
+        ]
+        assert len(errors) == 4 * 200
+    for f in ("design_points_vs_tolerance", "design_errors"):
+        assert (small_run / f"results/figures/{f}.png").stat().st_size > 10_000
+    report = (small_run / "results/report.md").read_text()
+    assert "## Look-up table design for a tolerance" in report
+    assert "times fewer points than the paper's method" in report

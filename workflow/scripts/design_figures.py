@@ -13,5 +13,6 @@ with open(sm.log[0], "w") as sys.stderr:
     errors = pd.concat([pd.read_csv(p) for p in sm.input.errors], ignore_index=True)
     tables = pd.concat([pd.read_csv(p) for p in sm.input.tables], ignore_index=True)
     figure_points_vs_tolerance(results, Path(sm.output.points).with_suffix(""))
-    figure_errors(errors, tables, results, Path(sm.output.errors).with_suffix(""),
-                  float(sm.params.figure_tol))
+    figure_errors(
+        errors, tables, results, Path(sm.output.errors).with_suffix(""), float(sm.params.figure_tol)
+    )

@@ -90,9 +90,11 @@ def check_config(config: dict, base: str | Path = ".") -> None:
     design = config.get("design")
     if design:
         skipped = {tuple(p) for p in design["skip"]}
-        if not {"constant-angle"} <= set(design["strategies"]) or "paper" not in design[
-            "boundaries"
-        ] or ("constant-angle", "paper") in skipped:
+        if (
+            not {"constant-angle"} <= set(design["strategies"])
+            or "paper" not in design["boundaries"]
+            or ("constant-angle", "paper") in skipped
+        ):
             raise ValueError(
                 "config key 'design': the paper's method (strategy constant-angle, boundary "
                 "paper) must be in the grid and not skipped; the figures and the report "

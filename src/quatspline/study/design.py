@@ -60,7 +60,7 @@ def design_study(
     :data:`ERROR_COLUMNS` (their error at ``error_samples`` travels uniform on
     the range). ``skip`` lists
     ``(strategy, boundary)`` pairs left out. ``log`` (a text stream) gets the
-    wall time of each design.
+    wall and CPU time of each design.
     """
     from quatspline.design import Designer, ToleranceNotMet, error_along
 
@@ -79,15 +79,16 @@ def design_study(
             if (strategy, boundary) in {tuple(p) for p in skip}:
                 continue
             for tol in tols:
-                start = time.perf_counter()
+                start, cpu = time.perf_counter(), time.process_time()
                 try:
                     table = designer.design(tol, strategy, boundary)
                 except ToleranceNotMet as exc:
                     raise ValueError(f"config key 'design.max_n': {geometry}: {exc}") from exc
                 if log is not None:
+                    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
                     print(
                         f"{geometry} {strategy} {boundary} tol={tol:.0e}: n={table.n} "
-                        f"max_err={table.max_error:.3g} rad {time.perf_counter() - start:.3f} s",
+                        f"max_err={table.max_error:.3g} rad wall {wall:.3f} s cpu {cpu:.3f} s",
                         file=log,
                     )
                 key = {

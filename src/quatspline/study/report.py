@@ -293,7 +293,13 @@ def design_section(results: pd.DataFrame, figure_tol: float) -> tuple[str, pd.Da
         f"ranges from {lo:.0f} to {hi:.0f}. Per strategy and end condition: "
         "results/design/{geometry}.csv."
     )
-    table = f.rename(columns={"tol_rad": "tol (rad)", "paper_n": "n, paper's method",
-                              "best_n": "n, best", "best_strategy": "strategy",
-                              "best_boundary": "boundary"})
+    table = f.rename(
+        columns={
+            "tol_rad": "tol (rad)",
+            "paper_n": "n, paper's method",
+            "best_n": "n, best",
+            "best_strategy": "strategy",
+            "best_boundary": "boundary",
+        }
+    )
     return intro, table
