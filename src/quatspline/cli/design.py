@@ -60,7 +60,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Design the table, write it, print its summary."""
     from quatspline.design import design_table
-    from quatspline.study.plotting import write_csv
     from quatspline.suspension import datapoints_table
 
     model = _model(args.geometry)
@@ -73,7 +72,10 @@ def run(args: argparse.Namespace) -> int:
         rate=model.angular_velocity,
         max_n=args.max_n,
     )
-    write_csv(datapoints_table(model, table.travel), args.output)
+    # 17 significant digits: the CSV round-trips the doubles (as the pipeline's tables)
+    datapoints_table(model, table.travel).to_csv(
+        args.output, index=False, float_format="%.17g", lineterminator="\n"
+    )
     print(f"n = {table.n}")
     print(f"strategy = {table.strategy}")
     print(f"boundary = {table.boundary}")
