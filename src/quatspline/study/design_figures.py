@@ -61,7 +61,7 @@ def figure_points_vs_tolerance(results: pd.DataFrame, stem):
             for (strategy, boundary), d in g.groupby(["strategy", "boundary"], sort=False):
                 d = d.sort_values("tol_rad")
                 if (strategy, boundary) == PAPER_DESIGN:
-                    ax.plot(d.tol_rad, d.n, color="black", lw=3.0, marker="o", zorder=5)
+                    ax.plot(d.tol_rad, d.n, color="black", lw=3.5, marker="o", zorder=1)
                 else:
                     ax.plot(
                         d.tol_rad,
