@@ -108,6 +108,11 @@ def test_second_run_does_nothing(small_run):
         ({"travel_range": [-500.0, 80.0]}, "config key 'travel_range'"),
         ({"boundaries": ["paper", "periodic"]}, "periodic"),
         ({"paper_geometry": "sedan", "geometries": ["hmmwv_front"]}, "config key 'paper_geometry'"),
+        (
+            {"design": {**SMALL["design"], "skip": [["constant-angle", "paper"]]}},
+            "config key 'design': the paper's method",
+        ),
+        ({"design": {**SMALL["design"], "tolerances": [0.0]}}, "design"),
     ],
 )
 def test_invalid_config_stops_before_any_job(tmp_path, override, match):
