@@ -35,4 +35,5 @@ with open(sm.log[0], "w") as sys.stderr:
         sm.output.claims,
         extra,
         truth_check_csv=sm.input.truth_check,
+        design_csvs=list(sm.input.design),
     )

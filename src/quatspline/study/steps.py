@@ -271,6 +271,7 @@ def report(
     out_claims_csv,
     extra_tables=None,
     truth_check_csv=None,
+    design_csvs=(),
 ):
     """Claims verdicts (``out_claims_csv``) and ``results/report.md``.
 
@@ -279,6 +280,7 @@ def report(
     title to ``(intro, csv path)`` for tables of the further studies;
     ``truth_check_csv`` (``results/truth_check.csv``) adds the "truth vs
     engine" section.
+    ``design_csvs`` are the design study's ``results/design/{geometry}.csv``.
     """
     import yaml
 
@@ -335,6 +337,13 @@ def report(
         from quatspline.study.report import truth_check_section
 
         extra["Truth vs engine (Exudyn)"] = truth_check_section(pd.read_csv(truth_check_csv))
+    if design_csvs:
+        from quatspline.study.report import design_section
+
+        results = pd.concat([pd.read_csv(p) for p in design_csvs], ignore_index=True)
+        extra["Look-up table design for a tolerance"] = design_section(
+            results, float(config["design"]["figure_tol"])
+        )
     with open(environment_json, encoding="utf-8") as fh:
         env = json.load(fh)
     write_report(out_md, verdicts, summary, config, env, extra)
