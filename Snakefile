@@ -5,7 +5,7 @@ from snakemake.utils import min_version, validate
 
 min_version("9.0")
 
-from quatspline.study.config import check_config, check_yaml
+from quatspline.study.config import check_yaml, prepare_config
 
 check_yaml("configs/config.yaml")
 
@@ -13,8 +13,16 @@ check_yaml("configs/config.yaml")
 configfile: "configs/config.yaml"
 
 
+# The landing page of `snakemake --report`: the study, the claims, the headline figures.
+report: "workflow/report/workflow.rst"
+
+
+# Numeric strings from --config coerced, one short message per bad key, defaults filled in,
+# checks beyond the schema; CONFIG_OVERRIDES = keys that differ from configs/config.yaml.
+CONFIG_OVERRIDES = prepare_config(
+    config, f"{workflow.basedir}/workflow/schemas/config.schema.yaml", "configs/config.yaml"
+)
 validate(config, "workflow/schemas/config.schema.yaml")
-check_config(config)
 
 
 include: "workflow/rules/common.smk"

@@ -3,7 +3,8 @@
 
 geometry_dir: configs/suspension
 geometries: [hmmwv_front, sedan, generic]
-paper_geometry: hmmwv_front          # its figures also go to results/figures/
+# paper_geometry: the paper's stand-in, its figures also go to results/figures/; default:
+# the first of `geometries` (so `--config geometries=[sedan]` alone runs one geometry)
 
 travel_range: [-80.0, 80.0]          # mm, vertical wheel-centre travel
 truth_samples: 500                   # the paper's exact comparison set
@@ -34,8 +35,7 @@ interior: {first: 3, last_from_end: 4}
 # Peer methods as further variants (same data points, truth and theta_e).
 peers: [scipy-rotationspline, scipy-slerp, squad, quat-cubic, rotvec-cubic-natural, rotvec-cubic-not-a-knot]
 
-convergence:
-  geometry: hmmwv_front
+convergence:             # on `geometry`, default: paper_geometry
   n_points: [9, 17, 33, 49, 65, 98, 129, 257, 513]
   samples: 5000      # ~10x the largest n, so the sampled max error is the true max
 

@@ -1,6 +1,7 @@
 # Chrono "Generic DoubleWishbone", left front corner.
 # Numbers stored exactly as published (metres); converted to mm on load.
 name: generic
+label: Generic front (Chrono)                # in figure titles and the report
 description: Chrono generic-vehicle front double wishbone. Rigid upright, fixed steering rack.
 source: >
   Project Chrono, data/vehicle/generic/suspension/DoubleWishbone.json

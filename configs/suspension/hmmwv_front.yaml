@@ -2,6 +2,7 @@
 # Numbers stored exactly as published (inches); converted to mm on load (1 in = 25.4 mm).
 # Chrono point names: SPINDLE, UCA_F, UCA_B, UCA_U, LCA_F, LCA_B, LCA_U, TIEROD_C, TIEROD_U.
 name: hmmwv_front
+label: HMMWV front (Chrono)                # in figure titles and the report
 description: >
   Stand-in for the paper's double-wishbone geometry (Blundell & Harty 2004, Fig. 1,
   not available). Rigid upright, fixed steering rack.

@@ -1,6 +1,7 @@
 # Chrono "Sedan DoubleWishbone", left front corner.
 # Numbers stored exactly as published (metres); converted to mm on load.
 name: sedan
+label: Sedan front (Chrono)                # in figure titles and the report
 description: Chrono sedan front double wishbone. Rigid upright, fixed steering rack.
 source: >
   Project Chrono, data/vehicle/sedan/suspension/Sedan_DoubleWishbone.json

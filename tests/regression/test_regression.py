@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 
 from quatspline.study.recording import read_orientations
-from quatspline.study.regression import TABLES, compare_png, compare_tables
+from quatspline.study.regression import TABLES, compare_png, compare_tables, config_mismatch
 
 pytestmark = pytest.mark.regression
 REPO = Path(__file__).resolve().parents[2]
@@ -27,12 +27,20 @@ BASELINE = Path(__file__).parent / "baseline"
 IMAGE_RMS_TOL = 1.0
 
 
+def _skip_or_fail(why):
+    if os.environ.get("QUATSPLINE_REQUIRE_RESULTS") == "1":
+        pytest.fail(why)
+    pytest.skip(why)
+
+
 @pytest.fixture(scope="module")
 def results():
     if not (RESULTS / "summary.csv").is_file():
-        if os.environ.get("QUATSPLINE_REQUIRE_RESULTS") == "1":
-            pytest.fail("results/ is missing: run `snakemake --cores 2` first")
-        pytest.skip("results/ is missing: run `snakemake --cores 2` first")
+        _skip_or_fail("results/ is missing: run `snakemake --cores 2` first")
+    # Results of an edited configs/config.yaml are not a regression: say so, once.
+    why = config_mismatch(RESULTS, BASELINE)
+    if why:
+        _skip_or_fail(why)
     return RESULTS
 
 
@@ -68,8 +76,11 @@ def test_figure_data_matches_baseline(results, name):
 
 
 @pytest.mark.parametrize("name", _figure_files("png"))
-def test_figure_matches_baseline_image(results, name):
-    err = compare_png(results / "figures" / name, BASELINE / "figures" / name, IMAGE_RMS_TOL)
+def test_figure_matches_baseline_image(results, name, tmp_path):
+    # The diff image of a failure goes to tmp_path (pytest keeps the last runs), not results/.
+    err = compare_png(
+        results / "figures" / name, BASELINE / "figures" / name, IMAGE_RMS_TOL, tmp_path
+    )
     assert err is None, err
 
 
@@ -116,11 +127,31 @@ def test_comparison_reports_a_perturbed_image(tmp_path):
     name = _figure_files("png")[0]
     img = mpimg.imread(BASELINE / "figures" / name)
     img[40:60, :, :3] = 0.0  # a black band across the figure
-    changed = tmp_path / name
+    (tmp_path / "results").mkdir()
+    changed = tmp_path / "results" / name
     mpimg.imsave(changed, img)
-    err = compare_png(changed, BASELINE / "figures" / name, IMAGE_RMS_TOL)
+    err = compare_png(changed, BASELINE / "figures" / name, IMAGE_RMS_TOL, tmp_path / "diffs")
     assert err is not None and "RMS" in err
-    assert any(p.name.endswith("-failed-diff.png") for p in tmp_path.iterdir())
+    assert any(p.name.endswith("-failed-diff.png") for p in (tmp_path / "diffs").iterdir())
+    assert [p.name for p in (tmp_path / "results").iterdir()] == [name]  # nothing beside it
+
+
+def test_results_of_another_config_are_named_not_compared(tmp_path):
+    import shutil
+
+    import yaml
+
+    assert config_mismatch(BASELINE, BASELINE) is None
+    record = yaml.safe_load((BASELINE / "config.yaml").read_text())
+    record["config"]["n_points"] = [33]
+    record["config"]["geometries"] = ["hmmwv_front"]
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(record))
+    why = config_mismatch(tmp_path, BASELINE)
+    assert why.startswith("results/ come from another config")
+    assert "n_points = [33]" in why and "geometries = ['hmmwv_front']" in why
+    shutil.copyfile(BASELINE / "summary.csv", tmp_path / "summary.csv")
+    (tmp_path / "config.yaml").unlink()
+    assert "config.yaml is missing" in config_mismatch(tmp_path, BASELINE)
 
 
 def test_timing_outputs_and_diff_images_never_become_baselines(tmp_path):
@@ -136,3 +167,5 @@ def test_timing_outputs_and_diff_images_never_become_baselines(tmp_path):
     ):
         (tmp_path / "figures" / name).write_text("x")
     assert [p.name for p in baseline_files(tmp_path)] == ["fig3_error.csv", "fig3_error.png"]
+    (tmp_path / "config.yaml").write_text("config: {}\n")
+    assert [p.name for p in baseline_files(tmp_path)][0] == "config.yaml"

@@ -1,7 +1,7 @@
 # Shared names and helpers of the workflow (no rules here).
 from pathlib import Path
 
-from quatspline.study.config import geometry_path
+from quatspline.study.config import geometry_label, geometry_path
 
 # `--config run=NAME` writes to results/NAME/ and logs/NAME/, beside the full grid's results/.
 RUN = str(config.get("run") or "")
@@ -56,12 +56,15 @@ def paper_sampling():
 
 def all_outputs():
     out = [f"{RESULTS}/summary.csv", f"{RESULTS}/report.md", f"{RESULTS}/claims.csv",
-           f"{RESULTS}/environment.json"]
+           f"{RESULTS}/environment.json", f"{RESULTS}/config.yaml"]
     out += [f"{RESULTS}/truth/{g}.csv" for g in GEOMETRIES]
     out += [f"{RESULTS}/figures/{g}/{f}.{e}" for g in GEOMETRIES for f in FIGURES
             for e in FIGURE_FILES]
     out += [f"{RESULTS}/figures/{f}.{e}" for f in FIGURES + ["geometries"] for e in FIGURE_FILES]
     out += [f"{RESULTS}/rerun/{g}_n{n}.rrd" for g in GEOMETRIES for n in NS]
+    out += [f"{RESULTS}/figures/{g}/corner.{e}" for g in GEOMETRIES for e in FIGURE_FILES]
+    out += [f"{RESULTS}/report/landing.rst"]
+    out += [f"{RESULTS}/report/tables/{t}.html" for t in REPORT_TABLES]
     out += STUDY_OUTPUTS
     return out
 
@@ -72,3 +75,50 @@ STUDY_OUTPUTS = [
     f"{RESULTS}/robustness.csv",
     f"{RESULTS}/solver_study.csv",
 ] + [f"{RESULTS}/figures/{f}.{e}" for f in ("convergence", "robustness") for e in FIGURE_FILES]
+
+
+# The HTML report (`snakemake --report`): one category per geometry, one subcategory per kind
+# of figure; a figure not listed here goes to "Other figures" under its file name.
+FIGURE_KINDS = {
+    "corner": ("The corner", "hardpoints of the geometry file"),
+    "fig2_spacing": ("The paper's figures", "Fig. 2: spacing of the data points"),
+    "fig3_error": ("The paper's figures", "Fig. 3: interpolation error"),
+    "fig4_error_zoom": ("The paper's figures", "Fig. 4: error zoomed to the interior"),
+    "boundary_conditions": ("End conditions and knots", "end conditions"),
+    "knots": ("End conditions and knots", "knot vectors"),
+    "solver_convergence": ("Solvers", "fixed point vs Newton"),
+    "peers": ("Peer methods", "the paper's method beside the peers"),
+}
+# Tables shown as pages in the report's "Tables" category: name in RESULTS -> title.
+REPORT_TABLES = {
+    "claims": "The paper's claims: measured values and verdicts",
+    "summary": "Every fit of the grid",
+    "solver_study": "Solver study: fixed point vs Newton",
+    "convergence_orders": "Convergence orders",
+    "robustness": "Solver robustness, per case",
+}
+# The landing page's headline figures (RESULTS/figures/), captions from workflow/report/.
+HEADLINE_FIGURES = ["fig3_error", "fig4_error_zoom", "peers", "geometries"]
+
+
+def geometry_category(wildcards):
+    label = geometry_label(config, wildcards.geometry)
+    return f"{label}: the paper's stand-in" if wildcards.geometry == PAPER_GEOMETRY else label
+
+
+def figure_report(path, figure):
+    """``path`` (a PNG of geometry {geometry}) marked for the report with its kind and caption."""
+    kind, title = FIGURE_KINDS.get(figure, ("Other figures", figure))
+    return report(path, category=geometry_category, subcategory=kind,
+                  caption=f"../report/{figure}.rst", labels={"figure": title})
+
+
+def study_report(path, subcategory, title, caption):
+    return report(path, category="Studies", subcategory=subcategory, caption=caption,
+                  labels={"figure": title})
+
+
+def table_intro(table):
+    """The caption text of a table page: workflow/report/{table}.rst, if there is one."""
+    path = Path(workflow.basedir) / "workflow" / "report" / f"{table}.rst"
+    return " ".join(path.read_text().split()) if path.is_file() else ""

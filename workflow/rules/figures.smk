@@ -9,8 +9,14 @@ rule geometry_figures:
         summaries=expand(f"{RESULTS}/fits/{{{{geometry}}}}/n{{n}}/summary.csv", n=NS),
         code=lib("study/figures.py", "study/plotting.py", "study/*.mplstyle", "study/steps.py"),
     output:
-        [f"{RESULTS}/figures/{{geometry}}/{f}.{e}" for f in FIGURES for e in FIGURE_FILES],
+        [
+            figure_report(p, f) if e == "png" else p
+            for f in FIGURES
+            for e in FIGURE_FILES
+            for p in [f"{RESULTS}/figures/{{geometry}}/{f}.{e}"]
+        ],
     params:
+        label=lambda w: geometry_label(config, w.geometry),
         samplings=SAMPLINGS,
         n_points=NS,
         paper_method=config["paper_method"],
@@ -30,18 +36,8 @@ rule paper_figures:
     input:
         [f"{RESULTS}/figures/{PAPER_GEOMETRY}/{f}.{e}" for f in FIGURES for e in FIGURE_FILES],
     output:
-        [
-            report(
-                f"{RESULTS}/figures/{f}.{e}",
-                category="Figures",
-                subcategory=PAPER_GEOMETRY,
-                caption=f"../report/{f}.rst",
-            )
-            if e == "png"
-            else f"{RESULTS}/figures/{f}.{e}"
-            for f in FIGURES
-            for e in FIGURE_FILES
-        ],
+        # In the report under the paper geometry's category and on the landing page.
+        [f"{RESULTS}/figures/{f}.{e}" for f in FIGURES for e in FIGURE_FILES],
     params:
         out_dir=f"{RESULTS}/figures",
     log:
@@ -56,15 +52,33 @@ rule geometries_figure:
         summary=f"{RESULTS}/summary.csv",
         code=lib("study/figures.py", "study/plotting.py", "study/*.mplstyle"),
     output:
-        report(f"{RESULTS}/figures/geometries.png", category="Figures",
-               caption="../report/geometries.rst"),
+        study_report(f"{RESULTS}/figures/geometries.png", "Across geometries",
+                     "the paper's method on every geometry", "../report/geometries.rst"),
         f"{RESULTS}/figures/geometries.pdf",
         f"{RESULTS}/figures/geometries.csv",
     params:
         geometries=GEOMETRIES,
         n=PEER_N,
         paper_method=config["paper_method"],
+        labels={g: geometry_label(config, g) for g in GEOMETRIES},
+        first=PAPER_GEOMETRY,
     log:
         f"{LOGS}/figures/geometries.log",
     script:
         "../scripts/geometries_figure.py"
+
+
+rule corner_figure:
+    input:
+        geometry=lambda w: str(geometry_path(config, w.geometry)),
+        code=lib("study/corner.py", "study/plotting.py", "study/*.mplstyle"),
+    output:
+        figure_report(f"{RESULTS}/figures/{{geometry}}/corner.png", "corner"),
+        f"{RESULTS}/figures/{{geometry}}/corner.pdf",
+        f"{RESULTS}/figures/{{geometry}}/corner.csv",
+    params:
+        label=lambda w: geometry_label(config, w.geometry),
+    log:
+        f"{LOGS}/figures/{{geometry}}_corner.log",
+    script:
+        "../scripts/corner_figure.py"

@@ -34,7 +34,7 @@ rule summary:
     input:
         [f"{RESULTS}/fits/{g}/n{n}/summary.csv" for g in GEOMETRIES for n in NS],
     output:
-        report(f"{RESULTS}/summary.csv", category="Tables", caption="../report/summary.rst"),
+        f"{RESULTS}/summary.csv",
     log:
         f"{LOGS}/summary.log",
     script:

@@ -1,4 +1,16 @@
-# The environment, the claims' verdicts and results/report.md.
+# The environment, the config the results come from, the claims' verdicts and results/report.md.
+
+
+rule config_record:
+    output:
+        f"{RESULTS}/config.yaml",
+    params:
+        config=config,
+        overrides=CONFIG_OVERRIDES,
+    log:
+        f"{LOGS}/config.log",
+    script:
+        "../scripts/config_record.py"
 
 
 rule environment:
@@ -24,10 +36,12 @@ rule report:
         solver_study=f"{RESULTS}/solver_study.csv",
         code=lib("study/claims.py", "study/report.py", "study/steps.py"),
     output:
-        report=report(f"{RESULTS}/report.md", category="Tables", caption="../report/report.rst"),
-        claims=report(f"{RESULTS}/claims.csv", category="Tables", caption="../report/claims.rst"),
+        report=report(f"{RESULTS}/report.md", category="Tables", caption="../report/report.rst",
+                      labels={"table": "The reproduction report (markdown, download)"}),
+        claims=f"{RESULTS}/claims.csv",
     params:
         config=config,
+        overrides=CONFIG_OVERRIDES,
         cases=[[g, n] for g in GEOMETRIES for n in NS],
     log:
         f"{LOGS}/report.log",
@@ -36,7 +50,49 @@ rule report:
 
 
 localrules:
+    config_record,
+    report_table,
+    report_landing,
     summary,
     paper_figures,
     environment,
     solver_study,
+
+
+rule report_table:
+    # A table as an HTML page: the report shows HTML inline, CSV only as a download.
+    input:
+        table=f"{RESULTS}/{{table}}.csv",
+        code=lib("study/html.py"),
+    output:
+        report(f"{RESULTS}/report/tables/{{table}}.html", category="Tables",
+               labels=lambda w: {"table": REPORT_TABLES[w.table]}),
+    params:
+        title=lambda w: REPORT_TABLES[w.table],
+        intro=lambda w: table_intro(w.table),
+    wildcard_constraints:
+        table="|".join(REPORT_TABLES),
+    log:
+        f"{LOGS}/report/{{table}}_table.log",
+    script:
+        "../scripts/report_table.py"
+
+
+rule report_landing:
+    # The generated part of the report's landing page (workflow/report/workflow.rst).
+    input:
+        claims=f"{RESULTS}/claims.csv",
+        figures=[f"{RESULTS}/figures/{f}.png" for f in HEADLINE_FIGURES
+                 if f != "peers" or config["peers"]],
+        captions=[f"{workflow.basedir}/workflow/report/{f}.rst" for f in HEADLINE_FIGURES
+                  if f != "peers" or config["peers"]],
+        code=lib("study/html.py", "study/report.py"),
+    output:
+        f"{RESULTS}/report/landing.rst",
+    params:
+        config=config,
+        overrides=CONFIG_OVERRIDES,
+    log:
+        f"{LOGS}/report/landing.log",
+    script:
+        "../scripts/report_landing.py"

@@ -9,8 +9,8 @@ rule convergence:
     output:
         table=f"{RESULTS}/convergence.csv",
         orders=f"{RESULTS}/convergence_orders.csv",
-        figure=report(f"{RESULTS}/figures/convergence.png", category="Figures",
-                      caption="../report/convergence.rst"),
+        figure=study_report(f"{RESULTS}/figures/convergence.png", "Convergence order",
+                            "error vs n, every method", "../report/convergence.rst"),
         extra=[f"{RESULTS}/figures/convergence.pdf", f"{RESULTS}/figures/convergence.csv"],
     params:
         n_points=config["convergence"]["n_points"],
@@ -31,8 +31,8 @@ rule robustness:
         code=lib(*CORE, "study/robustness.py", "study/solver_study.py"),
     output:
         table=f"{RESULTS}/robustness.csv",
-        figure=report(f"{RESULTS}/figures/robustness.png", category="Figures",
-                      caption="../report/robustness.rst"),
+        figure=study_report(f"{RESULTS}/figures/robustness.png", "Solver robustness",
+                            "where the solvers converge", "../report/robustness.rst"),
         extra=[f"{RESULTS}/figures/robustness.pdf", f"{RESULTS}/figures/robustness.csv"],
     params:
         **config["robustness"],
@@ -51,7 +51,7 @@ rule solver_study:
         diagnostics=[f"{RESULTS}/fits/{g}/n{n}/diagnostics.csv" for g in GEOMETRIES for n in NS],
         code=lib("study/solver_study.py"),
     output:
-        report(f"{RESULTS}/solver_study.csv", category="Tables", caption="../report/solver_study.rst"),
+        f"{RESULTS}/solver_study.csv",
     params:
         cases=[[g, n] for g in GEOMETRIES for n in NS],
     log:

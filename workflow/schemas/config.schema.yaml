@@ -15,7 +15,10 @@ properties:
     minItems: 1
     uniqueItems: true
     items: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
-  paper_geometry: {type: string}
+  paper_geometry:
+    type: string
+    description: >
+      the geometry standing in for the paper's; one of geometries (default: the first)
   travel_range:
     type: array
     minItems: 2
@@ -75,13 +78,13 @@ properties:
     type: object
     additionalProperties: false
     properties:
-      geometry: {type: string}
+      geometry: {type: string, description: one of geometries (default paper_geometry)}
       n_points:
         type: array
         minItems: 3
         items: {type: integer, minimum: 5}
       samples: {type: integer, minimum: 10}
-    required: [geometry, n_points, samples]
+    required: [n_points, samples]
   robustness:
     type: object
     additionalProperties: false
@@ -101,6 +104,6 @@ properties:
         items: {type: integer, minimum: 0}
     required: [steps_deg, spacing_ratios, n, seeds]
   claims: {type: string}
-required: [geometry_dir, geometries, paper_geometry, travel_range, truth_samples, n_points,
+required: [geometry_dir, geometries, travel_range, truth_samples, n_points,
            constant_angle_rtol, variants, boundaries, solvers, tol, max_iter, paper_method,
            interior, peers, convergence, robustness, claims]

@@ -13,4 +13,6 @@ with open(sm.log[0], "w") as sys.stderr:
         Path(sm.output[0]).with_suffix(""),
         int(sm.params.n),
         sm.params.paper_method,
+        sm.params.labels,
+        sm.params.first,
     )

@@ -9,7 +9,7 @@ with open(sm.log[0], "w") as sys.stderr:
     ns = [int(n) for n in sm.params.n_points]
     keys = [(s, n) for s in sm.params.samplings for n in ns]
     geometry_figures(
-        sm.wildcards.geometry,
+        sm.params.label,  # figure titles
         dict(zip(keys, sm.input.datapoints, strict=True)),
         dict(zip(ns, sm.input.errors, strict=True)),
         dict(zip(ns, sm.input.diagnostics, strict=True)),

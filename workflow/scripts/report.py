@@ -34,4 +34,5 @@ with open(sm.log[0], "w") as sys.stderr:
         sm.output.report,
         sm.output.claims,
         extra,
+        sm.params.overrides,
     )

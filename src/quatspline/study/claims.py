@@ -2,6 +2,8 @@
 
 Each claim names a check; a check turns the results into one number, and the
 claim's thresholds turn it into a verdict: ``reproduced``, ``partly`` or
+``not``. A check that the grid cannot answer (a partial run without the n,
+geometry or solver it needs) gives ``not tested`` with the reason, never
 ``not``. Checks use the paper's method (config ``paper_method``) on every
 geometry, except the error levels, which are the paper geometry's numbers.
 """
@@ -13,9 +15,13 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-__all__ = ["VERDICTS", "Evidence", "verdict", "evaluate_claims", "interval_maxima"]
+__all__ = ["VERDICTS", "Evidence", "Untested", "verdict", "evaluate_claims", "interval_maxima"]
 
-VERDICTS = ("reproduced", "partly", "not")
+VERDICTS = ("reproduced", "partly", "not", "not tested")
+
+
+class Untested(Exception):
+    """Raised by a check when the grid lacks what it needs; the message says what."""
 
 
 @dataclass
@@ -59,8 +65,19 @@ def interval_maxima(travel_samples, theta_e, data_travel) -> np.ndarray:
     return out
 
 
-def _datapoint_error(ev, claim):
+def _method_rows(ev):
     rows = ev.method_rows()
+    if rows.empty:
+        pm = ev.paper_method
+        raise Untested(
+            f"the paper's method ({pm['variant']}, {pm['boundary']}, {pm['solver']}) is not in "
+            "the grid"
+        )
+    return rows
+
+
+def _datapoint_error(ev, claim):
+    rows = _method_rows(ev)
     v = float(rows.datapoint_max_err.max())
     worst = rows.loc[rows.datapoint_max_err.idxmax()]
     return v, f"max theta_e at the data points {v:.2e} ({worst.geometry}, n = {worst.n})", False
@@ -69,7 +86,7 @@ def _datapoint_error(ev, claim):
 def _argmax_outside(ev, claim):
     first, last = ev.interior
     hits, total, where = 0, 0, []
-    for _, r in ev.method_rows().iterrows():
+    for _, r in _method_rows(ev).iterrows():
         tr = ev.travel[(r.geometry, r.n)]
         inside = tr[first] <= r.argmax_travel_mm <= tr[len(tr) - last]
         hits += not inside
@@ -88,6 +105,7 @@ def _argmax_outside(ev, claim):
 def _interior_flatness(ev, claim):
     first, last = ev.interior
     pm = ev.paper_method
+    _method_rows(ev)
     ratios = {}
     for (g, n), e in ev.errors.items():
         e = e[
@@ -113,10 +131,11 @@ def _interior_flatness(ev, claim):
 
 
 def _paper_level(ev, n):
-    rows = ev.method_rows()
+    rows = _method_rows(ev)
     r = rows[(rows.geometry == ev.paper_geometry) & (rows.n == n)]
     if r.empty:
-        return np.nan, rows
+        grid = sorted(set(rows[rows.geometry == ev.paper_geometry].n))
+        raise Untested(f"n = {n} is not in the grid (n_points {grid}, {ev.paper_geometry})")
     return float(r.interior_max_err.iloc[0]), rows
 
 
@@ -152,7 +171,7 @@ def _interior_below(ev, claim):
 
 
 def _c2(ev, claim):
-    rows = ev.method_rows()
+    rows = _method_rows(ev)
     v = float(np.nanmax(rows[["velocity_jump", "acceleration_jump"]].to_numpy()))
     j = float(np.nanmin(rows.jerk_jump))
     return (
@@ -167,6 +186,8 @@ def _c2(ev, claim):
 
 def _fixed_point(ev, claim):
     s = ev.summary[ev.summary.solver == "fixed-point"]
+    if s.empty:
+        raise Untested("no fixed-point fits in the grid (config key 'solvers')")
     ok = s.converged.astype(bool)
     frac = float(ok.mean()) if len(s) else np.nan
     its = s[ok].iterations
@@ -201,13 +222,17 @@ def evaluate_claims(claims: list[dict], evidence: Evidence) -> pd.DataFrame:
                 f"claim {c['id']!r}: unknown check {c['check']!r}; "
                 f"expected one of {sorted(_CHECKS)}"
             )
-        value, detail, higher = _CHECKS[c["check"]](evidence, c)
+        try:
+            value, detail, higher = _CHECKS[c["check"]](evidence, c)
+            result = verdict(value, float(c["reproduced"]), float(c["partly"]), higher)
+        except Untested as why:
+            value, detail, result = np.nan, f"not tested: {why}", "not tested"
         rows.append(
             {
                 "id": c["id"],
                 "check": c["check"],
                 "measured": value,
-                "verdict": verdict(value, float(c["reproduced"]), float(c["partly"]), higher),
+                "verdict": result,
                 "detail": detail,
                 "quote": c["quote"],
             }

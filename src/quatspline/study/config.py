@@ -9,7 +9,19 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["RESERVED_RUN_NAMES", "check_config", "check_yaml", "geometry_path"]
+__all__ = [
+    "RESERVED_RUN_NAMES",
+    "apply_defaults",
+    "check_config",
+    "check_run",
+    "check_schema",
+    "check_yaml",
+    "coerce_config",
+    "config_differences",
+    "geometry_label",
+    "geometry_path",
+    "prepare_config",
+]
 
 # Folders of results/ that a `run` name (results/{run}/) must not shadow.
 RESERVED_RUN_NAMES = frozenset(
@@ -30,15 +42,175 @@ def check_yaml(path) -> None:
         raise ValueError(f"{path}: malformed YAML{where}: {getattr(exc, 'problem', exc)}") from None
 
 
+def _load_yaml(path):
+    import yaml
+
+    with open(path, encoding="utf-8") as fh:
+        return yaml.safe_load(fh)
+
+
+def _coerce(value, schema: dict, where: str):
+    """``value`` with strings turned into the numbers that ``schema`` asks for."""
+    kind = schema.get("type")
+    if isinstance(value, str) and kind in ("integer", "number"):
+        try:
+            number = float(value)
+        except ValueError:
+            raise ValueError(
+                f"config key '{where}': {value!r} is not a number (the schema wants {kind})"
+            ) from None
+        if kind == "integer":
+            if not number.is_integer():
+                raise ValueError(f"config key '{where}': {value!r} is not an integer")
+            return int(number)
+        return int(number) if number.is_integer() and "." not in value else number
+    if isinstance(value, list) and isinstance(schema.get("items"), dict):
+        return [_coerce(v, schema["items"], f"{where}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, dict) and isinstance(schema.get("properties"), dict):
+        props = schema["properties"]
+        return {
+            k: _coerce(v, props[k], f"{where}.{k}" if where else k) if k in props else v
+            for k, v in value.items()
+        }
+    return value
+
+
+def coerce_config(config: dict, schema_path) -> None:
+    """Turn numeric strings into numbers where the schema wants numbers, in place.
+
+    ``snakemake --config n_points=[33]`` passes the list items as strings
+    (``['33']``); this makes such overrides behave like the same value in a
+    config file.
+    """
+    schema = _load_yaml(schema_path)
+    config.update(_coerce(dict(config), schema, ""))
+
+
+def _where(path) -> str:
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _allowed(error) -> str:
+    schema = error.schema
+    if error.validator == "additionalProperties":
+        return f"; allowed keys: {', '.join(sorted(schema.get('properties', {})))}"
+    if error.validator == "enum":  # jsonschema's message lists them already
+        return ""
+    if "description" in schema:
+        return f" ({' '.join(schema['description'].split())})"
+    return ""
+
+
+def check_schema(config: dict, schema_path) -> None:
+    """Raise one short ValueError per problem: the key, what is wrong, what is allowed.
+
+    Snakemake's ``validate`` prints the whole schema on failure; this names the
+    offending key (``n_points[0]``, ``paper_method.boundary``) and, for a
+    closed set, its allowed values.
+    """
+    from jsonschema import Draft202012Validator
+
+    schema = _load_yaml(schema_path)
+    errors = sorted(
+        Draft202012Validator(schema).iter_errors(config), key=lambda e: list(map(str, e.path))
+    )
+    if not errors:
+        return
+    lines = []
+    for e in errors:
+        if e.validator == "additionalProperties":
+            unknown = sorted(set(e.instance) - set(e.schema.get("properties", {})))
+            prefix = _where(e.path)
+            for key in unknown:
+                name = f"{prefix}.{key}" if prefix else key
+                lines.append(f"config key '{name}' is unknown{_allowed(e)}")
+        else:
+            lines.append(
+                f"config key '{_where(e.path) or '(top level)'}': {e.message}{_allowed(e)}"
+            )
+    raise ValueError("\n".join(lines))
+
+
+def apply_defaults(config: dict) -> None:
+    """Fill in the keys that follow from others, in place.
+
+    ``paper_geometry`` defaults to the first of ``geometries`` and
+    ``convergence.geometry`` to ``paper_geometry``, so ``--config
+    geometries=[sedan]`` alone runs the study on one geometry.
+    """
+    config.setdefault("paper_geometry", config["geometries"][0])
+    config["convergence"].setdefault("geometry", config["paper_geometry"])
+
+
+def config_differences(config: dict, default: dict) -> dict:
+    """Keys (dotted for nested ones) whose value in ``config`` differs from ``default``."""
+    out = {}
+    for key in sorted(set(config) | set(default)):
+        a, b = config.get(key), default.get(key)
+        if isinstance(a, dict) and isinstance(b, dict):
+            out.update({f"{key}.{k}": v for k, v in config_differences(a, b).items()})
+        elif a != b:
+            out[key] = a
+    return out
+
+
+def check_run(config: dict, default: dict) -> dict:
+    """The overrides of ``config`` against the default config; a ``run`` name is needed.
+
+    A config that differs from ``configs/config.yaml`` (``--config``,
+    ``--configfile``) without ``run`` would overwrite the full grid's
+    ``results/`` with a partial or variant grid: that is an error naming the
+    differing keys. Returns the differences (``run`` excluded).
+    """
+    diff = config_differences(config, default)
+    diff.pop("run", None)
+    if diff and not config.get("run"):
+        raise ValueError(
+            f"config keys {', '.join(diff)} differ from configs/config.yaml: name the run "
+            "(--config run=NAME) so that its outputs go to results/NAME/ and do not "
+            "overwrite the full grid in results/"
+        )
+    return diff
+
+
+def prepare_config(config: dict, schema_path, default_configfile) -> dict:
+    """Coerce, check against the schema, fill defaults, check; returns the overrides.
+
+    Everything the Snakefile does to the config before any rule is defined:
+    :func:`coerce_config`, :func:`check_schema`, :func:`apply_defaults`,
+    :func:`check_config` and :func:`check_run` (against ``default_configfile``
+    with the same defaults applied).
+    """
+    coerce_config(config, schema_path)
+    check_schema(config, schema_path)
+    apply_defaults(config)
+    check_config(config)
+    default = _load_yaml(default_configfile)
+    apply_defaults(default)
+    return check_run(config, default)
+
+
 def geometry_path(config: dict, name: str) -> Path:
     """Path of the YAML file of geometry ``name``."""
     return Path(config["geometry_dir"]) / f"{name}.yaml"
 
 
+def geometry_label(config: dict, name: str) -> str:
+    """Display name of geometry ``name``: the file's optional ``label:``, else ``name``."""
+    path = geometry_path(config, name)
+    data = _load_yaml(path) if path.is_file() else None
+    label = data.get("label") if isinstance(data, dict) else None
+    return str(label).strip() if label else name
+
+
 def check_config(config: dict, base: str | Path = ".") -> None:
     """Raise ValueError (naming the key) for a config the study cannot run.
 
-    Checks: geometry files exist and load; ``paper_geometry`` and
+    Checks: geometry files exist and load, and a ``name:`` in one equals its
+    file name; ``paper_geometry`` and
     ``convergence.geometry`` are listed geometries; the travel range is
     ordered and reachable by every geometry; ``not-a-knot`` has n >= 4;
     the interior definition leaves data points for every n. The paper method
@@ -72,6 +244,12 @@ def check_config(config: dict, base: str | Path = ".") -> None:
         path = base / geometry_path(config, name)
         if not path.is_file():
             raise ValueError(f"config key 'geometries': unknown geometry {name!r} (no file {path})")
+        declared = (_load_yaml(path) or {}).get("name") if path.suffix == ".yaml" else None
+        if declared is not None and declared != name:
+            raise ValueError(
+                f"config key 'geometries': {path} says name: {declared!r}, but the file name "
+                f"makes it {name!r}; the pipeline names a geometry by its file, so make them equal"
+            )
         try:
             model = DoubleWishbone(load_geometry(path))
         except ValueError as exc:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-__all__ = ["TABLES", "compare_tables", "compare_png", "baseline_files"]
+__all__ = ["TABLES", "compare_tables", "compare_png", "config_mismatch", "baseline_files"]
 
 #: Per table (glob relative to results/): key columns, exactly compared columns,
 #: skipped columns. Everything else is compared with rtol/atol.
@@ -51,6 +51,8 @@ FIGURE_PNG_GLOB = "figures/*.png"
 # Opt-in outputs made of timings (snakemake benchmarks), and the diff images a
 # failed comparison leaves beside the results: never baselines.
 UNREPRODUCIBLE = ("benchmarks",)
+# The config the results come from (rule config_record), compared before anything else.
+CONFIG_RECORD = "config.yaml"
 
 
 def _label(row, keys):
@@ -123,17 +125,56 @@ def compare_tables(
     return out
 
 
-def compare_png(actual, baseline, tol: float) -> str | None:
-    """RMS comparison of two PNGs (``None`` when within ``tol``); writes ``*-failed-diff.png``."""
+def compare_png(actual, baseline, tol: float, diff_dir) -> str | None:
+    """RMS comparison of two PNGs (``None`` when within ``tol``).
+
+    ``actual`` is copied into ``diff_dir`` first, so the ``*-failed-diff.png``
+    that matplotlib writes beside it on failure lands there, never in
+    ``results/``.
+    """
+    import shutil
+
     from matplotlib.testing.compare import compare_images
 
-    return compare_images(str(baseline), str(actual), tol=tol, in_decorator=False)
+    diff_dir = Path(diff_dir)
+    diff_dir.mkdir(parents=True, exist_ok=True)
+    copy = diff_dir / Path(actual).name
+    shutil.copyfile(actual, copy)
+    return compare_images(str(baseline), str(copy), tol=tol, in_decorator=False)
+
+
+def config_mismatch(results, baseline_dir) -> str | None:
+    """Why ``results`` do not come from the baselines' config (``None`` when they do).
+
+    Both directories hold the ``config.yaml`` written by the pipeline's
+    ``config_record`` rule; the message names the keys that differ.
+    """
+    import yaml
+
+    from quatspline.study.config import config_differences
+
+    got, want = Path(results) / CONFIG_RECORD, Path(baseline_dir) / CONFIG_RECORD
+    if not got.is_file():
+        return f"{got} is missing (results of an older pipeline): rerun `snakemake --cores 2`"
+    a = yaml.safe_load(got.read_text(encoding="utf-8"))["config"]
+    b = yaml.safe_load(want.read_text(encoding="utf-8"))["config"]
+    diff = config_differences(a, b)
+    if not diff:
+        return None
+    keys = "; ".join(f"{k} = {v!r} (baseline {_dotted(b, k)!r})" for k, v in diff.items())
+    return f"results/ come from another config than the baselines: {keys}"
+
+
+def _dotted(d, key):
+    for part in key.split("."):
+        d = d.get(part) if isinstance(d, dict) else None
+    return d
 
 
 def baseline_files(results: Path) -> list[Path]:
     """The result files that have baselines, relative to ``results``."""
     results = Path(results)
-    files = [Path(t) for t in TABLES if (results / t).exists()]
+    files = [Path(t) for t in (CONFIG_RECORD, *TABLES) if (results / t).exists()]
     for pattern in (FIGURE_DATA_GLOB, FIGURE_PNG_GLOB):
         files += sorted(
             p.relative_to(results)

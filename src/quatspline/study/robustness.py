@@ -218,6 +218,9 @@ def robustness_table(
     return df
 
 
+_TITLES = {"fixed-point": "Fixed point (eq. 14)", "newton": "Newton"}
+
+
 def figure_robustness(df: pd.DataFrame, stem):
     """Two heat maps (fixed-point, Newton): fraction of seeds converged.
 
@@ -260,8 +263,14 @@ def figure_robustness(df: pd.DataFrame, stem):
             ax.set_xticks(range(len(steps)), [f"{s:g}" for s in steps])
             ax.set_yticks(range(len(ratios)), [f"{r:g}" for r in ratios])
             ax.set_xlabel("angle between successive data points [deg]")
-            ax.set_title(f"{solver}: fraction converged")
+            ax.set_title(f"{_TITLES.get(solver, solver)}: fraction of seeds converged")
             ax.grid(False)
         axes[0].set_ylabel("knot spacing ratio max h / min h")
         fig.colorbar(im, ax=axes, label="fraction of seeds converged", shrink=0.9)
+        fig.supxlabel(
+            "In each cell: the fraction of seeds that converged; k = median iterations of the "
+            "converged seeds; \u03c1 = median contraction factor of the residual per "
+            "fixed-point sweep (\u03c1 < 1 converges, \u03c1 > 1 moves away from the data).",
+            fontsize=8,
+        )
         return save_figure(fig, stem, df)

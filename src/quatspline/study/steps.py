@@ -169,13 +169,16 @@ def geometry_figures(
         figures.peers(errors[peer_n], out / "peers", geometry, peer_n, pm, peer_names)
 
 
-def geometry_comparison(error_csvs, summary_csv, stem, n, paper_method):
-    """``results/figures/geometries``: ``error_csvs`` maps geometry -> errors at ``n``."""
+def geometry_comparison(error_csvs, summary_csv, stem, n, paper_method, labels=None, first=None):
+    """``results/figures/geometries``: ``error_csvs`` maps geometry -> errors at ``n``.
+
+    ``labels`` maps geometry -> display name; ``first`` is drawn on top.
+    """
     from quatspline.study import figures
 
     pm = {k: paper_method[k] for k in ("variant", "boundary", "solver")}
     errors = {g: pd.read_csv(p) for g, p in error_csvs.items()}
-    figures.geometries(errors, pd.read_csv(summary_csv), stem, n, pm)
+    figures.geometries(errors, pd.read_csv(summary_csv), stem, n, pm, labels, first)
 
 
 def recording(geometry_yaml, curve_csv, errors_csv, out_rrd, title):
@@ -210,6 +213,7 @@ def report(
     out_md,
     out_claims_csv,
     extra_tables=None,
+    overrides=None,
 ):
     """Claims verdicts (``out_claims_csv``) and ``results/report.md``.
 
@@ -270,7 +274,22 @@ def report(
         }
     with open(environment_json, encoding="utf-8") as fh:
         env = json.load(fh)
-    write_report(out_md, verdicts, summary, config, env, extra)
+    write_report(out_md, verdicts, summary, config, env, extra, overrides)
+
+
+def record_config(config, overrides, out_yaml):
+    """``results/config.yaml``: the config the results come from, and its overrides.
+
+    The regression tests read it to tell results of another config from a
+    regression.
+    """
+    import yaml
+
+    Path(out_yaml).parent.mkdir(parents=True, exist_ok=True)
+    text = yaml.safe_dump(
+        {"config": dict(config), "overrides": dict(overrides)}, sort_keys=True, allow_unicode=True
+    )
+    Path(out_yaml).write_text(text, encoding="utf-8")
 
 
 def convergence_study(

@@ -1,0 +1,83 @@
+config:
+  boundaries:
+  - paper
+  - natural
+  - clamped
+  - not-a-knot
+  claims: paper/claims.yaml
+  constant_angle_rtol: 1.0e-12
+  convergence:
+    geometry: hmmwv_front
+    n_points:
+    - 9
+    - 17
+    - 33
+    - 49
+    - 65
+    - 98
+    - 129
+    - 257
+    - 513
+    samples: 5000
+  geometries:
+  - hmmwv_front
+  - sedan
+  - generic
+  geometry_dir: configs/suspension
+  interior:
+    first: 3
+    last_from_end: 4
+  max_iter:
+    fixed-point: 2000
+    newton: 50
+  n_points:
+  - 33
+  - 49
+  - 98
+  paper_geometry: hmmwv_front
+  paper_method:
+    boundary: paper
+    solver: fixed-point
+    variant: nonuniform
+  peers:
+  - scipy-rotationspline
+  - scipy-slerp
+  - squad
+  - quat-cubic
+  - rotvec-cubic-natural
+  - rotvec-cubic-not-a-knot
+  robustness:
+    n: 12
+    seeds:
+    - 0
+    - 1
+    spacing_ratios:
+    - 1
+    - 2
+    - 5
+    - 10
+    - 100
+    steps_deg:
+    - 5
+    - 15
+    - 30
+    - 45
+    - 60
+    - 90
+    - 120
+    - 150
+    - 170
+    - 178
+  solvers:
+  - fixed-point
+  - newton
+  tol: 1.0e-14
+  travel_range:
+  - -80.0
+  - 80.0
+  truth_samples: 500
+  variants:
+  - nonuniform
+  - uniform-travel
+  - uniform-index
+overrides: {}
