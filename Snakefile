@@ -40,3 +40,9 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/recordings.smk"
 include: "workflow/rules/studies.smk"
 include: "workflow/rules/report.smk"
+
+
+if not RUN:  # the README's copies come from the full grid only
+
+
+    include: "workflow/rules/readme.smk"

@@ -96,3 +96,28 @@ def test_markdown_table_formats():
         "| 1 | 0.000123 | x/y |",
         "| 2 | n/a | yes |",
     ]
+
+
+def test_claims_a_partial_grid_cannot_test_are_not_tested(claims):
+    full = _synthetic()
+    keep = full.summary.n == 33
+    ev = Evidence(
+        full.summary[keep],
+        {k: v for k, v in full.errors.items() if k[1] == 33},
+        {k: v for k, v in full.travel.items() if k[1] == 33},
+        PM,
+        "g",
+    )
+    table = evaluate_claims(claims, ev).set_index("id")
+    for cid, n in (("interior_level_n49", 49), ("interior_level_n98", 98)):
+        assert table.loc[cid, "verdict"] == "not tested"
+        assert f"n = {n} is not in the grid" in table.loc[cid, "detail"]
+    assert table.loc["interior_level_n33", "verdict"] == "reproduced"
+    assert "not" not in set(table.verdict)  # nothing untestable counts as not reproduced
+    no_fp = Evidence(full.summary.assign(solver="newton"), {}, {}, PM, "g")
+    t = evaluate_claims(claims, no_fp).set_index("id")
+    assert t.loc["fixed_point_converges", "verdict"] == "not tested"
+    assert "no fixed-point fits" in t.loc["fixed_point_converges", "detail"]
+    # without the paper's method every method check is untested, with the reason
+    assert set(t.drop("fixed_point_converges").verdict) == {"not tested"}
+    assert "the paper's method" in t.loc["c2_continuity", "detail"]

@@ -1,4 +1,6 @@
 import json
+import shutil
+import subprocess
 
 import numpy as np
 import pandas as pd
@@ -118,6 +120,26 @@ def test_invalid_config_stops_before_any_job(tmp_path, override, match):
     assert not (work / "results").exists()
 
 
+def test_a_geometry_name_must_match_its_file(tmp_path):
+    work = make_workdir(tmp_path)
+    path = work / "configs/suspension/sedan.yaml"
+    path.write_text(path.read_text().replace("name: sedan", "name: sedan_v2"))
+    proc = snakemake("--cores", "1", "-n", cwd=work, check=False)
+    assert proc.returncode != 0
+    assert "says name: 'sedan_v2', but the file name makes it 'sedan'" in proc.stderr
+
+
+def test_a_partial_run_needs_its_own_results_directory(tmp_path):
+    work = make_workdir(tmp_path)
+    proc = snakemake("--cores", "1", "-n", "--config", "n_points=[33]", cwd=work, check=False)
+    assert proc.returncode != 0
+    assert "config keys n_points differ from configs/config.yaml" in proc.stderr
+    assert "--config run=NAME" in proc.stderr and len(proc.stderr.splitlines()) < 12
+    proc = snakemake("--cores", "1", "-n", "--config", "run=part", "n_points=[33]", cwd=work)
+    assert "results/part/fits/hmmwv_front/n33/summary.csv" in proc.stdout
+    assert "results/fits/" not in proc.stdout
+
+
 def test_malformed_yaml_is_reported(tmp_path):
     work = make_workdir(tmp_path)
     (work / "configs" / "config.yaml").write_text("geometries: [hmmwv_front\n")
@@ -126,11 +148,58 @@ def test_malformed_yaml_is_reported(tmp_path):
     assert "configs/config.yaml: malformed YAML at line 2" in proc.stdout + proc.stderr
 
 
-def test_html_report_has_the_figures_and_tables(small_run):
+def test_html_report_opens_on_the_study(small_run):
     snakemake("--cores", "1", "--report", "results/report.html", cwd=small_run)
     html = (small_run / "results/report.html").read_text(errors="replace")
-    for item in ("fig3_error.png", "fig4_error_zoom.png", "summary.csv", "claims.csv"):
-        assert item in html, item
+    # The landing page: the study, where the results come from, the claims, headline figures;
+    # categories by geometry and kind; tables as pages; every geometry's figures.
+    for text in (
+        "non-uniform quaternion spline interpolation in vehicle kinematics",
+        "Where these results come from",
+        "The paper's claims",
+        "Headline figures",
+        "HMMWV front (Chrono): the paper's stand-in",
+        '"Sedan front (Chrono)"',
+        "The paper's figures",
+        "End conditions and knots",
+        '"Studies"',
+        "sedan/fig3_error.png",
+        "claims.html",
+        "summary.html",
+    ):
+        assert text in html, text
+    landing = (small_run / "results/report/landing.rst").read_text()
+    assert landing.count("data:image/png;base64") == 4
+
+
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium is not installed")
+def test_html_report_screenshot_shows_the_landing_page(small_run, tmp_path):
+    import matplotlib.image as mpimg
+
+    report = small_run / "results/report.html"
+    if not report.is_file():
+        snakemake("--cores", "1", "--report", "results/report.html", cwd=small_run)
+    png = tmp_path / "report.png"
+    subprocess.run(
+        [
+            "chromium",
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            f"--screenshot={png}",
+            "--window-size=1400,1000",
+            "--virtual-time-budget=10000",
+            f"file://{report}",
+        ],
+        capture_output=True,
+        timeout=120,
+        check=True,
+    )
+    img = mpimg.imread(png)[:, 420:1000, :3].mean(axis=2)  # right of the menu, left of the graph
+    dark = float((img < 0.4).mean())
+    # Text of the description and the claims table: a few per cent of dark pixels; Snakemake's
+    # default landing page (rule graph and an empty column) has almost none there.
+    assert dark > 0.02, dark
 
 
 def test_one_variant_alone_through_a_target(tmp_path):

@@ -12,8 +12,10 @@ import numpy as np
 import pandas as pd
 
 __all__ = [
+    "claims_markdown",
     "markdown_table",
     "provenance",
+    "readme_block",
     "write_report",
     "convergence_statement",
     "robustness_pivot",
@@ -57,6 +59,26 @@ def markdown_table(df: pd.DataFrame, spec: str = ".3g") -> str:
     for row in df.itertuples(index=False):
         lines.append("| " + " | ".join(_fmt(v, spec) for v in row) + " |")
     return "\n".join(lines)
+
+
+def claims_markdown(claims: pd.DataFrame) -> str:
+    """The claims table of the README: the paper's words, the measured value, the verdict."""
+    return markdown_table(
+        pd.DataFrame(
+            {
+                "the paper": claims.quote,
+                "measured": claims.detail,
+                "verdict": claims.verdict.map(_MARK),
+            }
+        )
+    )
+
+
+def readme_block(readme: str, table: str) -> str:
+    """``readme`` with ``table`` between its ``<!-- claims-table -->`` markers."""
+    start, end = "<!-- claims-table -->\n", "<!-- /claims-table -->"
+    i, j = readme.index(start) + len(start), readme.index(end)
+    return readme[:i] + table + "\n" + readme[j:]
 
 
 def _method(summary, pm):

@@ -1,0 +1,9 @@
+# A quick grid, an overlay on configs/config.yaml (about half a minute on 2 cores):
+#   snakemake --cores 2 --configfile configs/runs/quick.yaml
+# One geometry (paper_geometry and convergence.geometry follow it), n = 33, small studies;
+# outputs in results/quick/, beside the full grid's results/.
+run: quick
+geometries: [hmmwv_front]
+n_points: [33]
+convergence: {n_points: [9, 17, 33, 65], samples: 700}
+robustness: {steps_deg: [15, 90], spacing_ratios: [1, 10], n: 8, seeds: [0]}
