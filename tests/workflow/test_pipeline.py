@@ -126,15 +126,16 @@ def test_a_geometry_name_must_match_its_file(tmp_path):
     path.write_text(path.read_text().replace("name: sedan", "name: sedan_v2"))
     proc = snakemake("--cores", "1", "-n", cwd=work, check=False)
     assert proc.returncode != 0
-    assert "says name: 'sedan_v2', but the file name makes it 'sedan'" in proc.stderr
+    assert "says name: 'sedan_v2', but the file name makes it 'sedan'" in proc.stdout + proc.stderr
 
 
 def test_a_partial_run_needs_its_own_results_directory(tmp_path):
     work = make_workdir(tmp_path)
     proc = snakemake("--cores", "1", "-n", "--config", "n_points=[33]", cwd=work, check=False)
     assert proc.returncode != 0
-    assert "config keys n_points differ from configs/config.yaml" in proc.stderr
-    assert "--config run=NAME" in proc.stderr and len(proc.stderr.splitlines()) < 12
+    out = proc.stdout + proc.stderr
+    assert "config keys n_points differ from configs/config.yaml" in out
+    assert "--config run=NAME" in out and len(out.splitlines()) < 12
     proc = snakemake("--cores", "1", "-n", "--config", "run=part", "n_points=[33]", cwd=work)
     assert "results/part/fits/hmmwv_front/n33/summary.csv" in proc.stdout
     assert "results/fits/" not in proc.stdout

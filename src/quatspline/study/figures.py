@@ -28,7 +28,7 @@ __all__ = [
 _FLOOR = 1e-16  # log axes: exact zeros are drawn at this level, the axes start there
 
 
-def _log_bottom(ax, note=True):
+def _log_bottom(ax, note: bool | str = True):
     # A fixed lower limit: autoscaling to round-off-level values (zeros at data
     # points) would move the axis with the last bits of the arithmetic. The floor
     # is drawn and said, so values clipped to it are not read as measured 1e-16.
@@ -38,7 +38,7 @@ def _log_bottom(ax, note=True):
         ax.text(
             0.5,
             _FLOOR,
-            "values < 1e-16 (zeros at data points) drawn here",
+            note if isinstance(note, str) else "values < 1e-16 (zeros at data points) drawn here",
             transform=ax.get_yaxis_transform(),
             ha="center",
             va="bottom",
@@ -217,7 +217,8 @@ def _panels_per_n(
                     )
             ax.set_title(f"n = {n}")
             ax.set_xlabel("wheel travel (mm)")
-            _log_bottom(ax)
+            # y is shared: the floor's note once, where the legend is not (unless one panel)
+            _log_bottom(ax, note=n == ns[0])
         axes[0, 0].set_ylabel(r"relative error $\theta_e$")
         axes[0, -1].legend(title=legend, fontsize=7)
         fig.suptitle(title, fontsize=9)
@@ -280,7 +281,7 @@ def solver_convergence(
                 label=f"{SOLVER_LABELS.get(solver, solver)}, n = {n}",
                 markersize=3,
             )
-        _log_bottom(ax)
+        _log_bottom(ax, "residuals < 1e-16 (exact zeros) drawn here")
         ax.set_xlabel("iteration (fixed-point sweep / Newton step)")
         ax.set_ylabel("max residual (rad)")
         ax.set_title(
@@ -367,7 +368,7 @@ def geometries(
             a2.loglog(
                 s.n,
                 s.max_err,
-                marker=markers[i % len(markers)],
+                marker="x",
                 color=line.get_color(),
                 label=f"{labels.get(g, g)}, whole range",
                 zorder=z,
