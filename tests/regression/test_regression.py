@@ -169,3 +169,23 @@ def test_timing_outputs_and_diff_images_never_become_baselines(tmp_path):
     assert [p.name for p in baseline_files(tmp_path)] == ["fig3_error.csv", "fig3_error.png"]
     (tmp_path / "config.yaml").write_text("config: {}\n")
     assert [p.name for p in baseline_files(tmp_path)][0] == "config.yaml"
+
+
+def test_readme_copies_match_the_results(results, tmp_path):
+    """docs/readme/ and README.md's claims table are the current results (rule readme)."""
+    import yaml
+
+    from quatspline.study.report import claims_markdown
+
+    docs = REPO / "docs" / "readme"
+    table = claims_markdown(pd.read_csv(results / "claims.csv"))
+    regenerate = "regenerate with `snakemake --cores 1 readme` and commit docs/readme, README.md"
+    assert (docs / "claims.md").read_text() == table + "\n", regenerate
+    assert table in (REPO / "README.md").read_text(), regenerate
+    paper = yaml.safe_load((results / "config.yaml").read_text())["config"]["paper_geometry"]
+    for copy, made in (
+        ("fig3_error.png", results / "figures" / "fig3_error.png"),
+        ("corner.png", results / "figures" / paper / "corner.png"),
+    ):
+        err = compare_png(made, docs / copy, IMAGE_RMS_TOL, tmp_path)
+        assert err is None, f"{copy}: {err}; {regenerate}"

@@ -150,3 +150,14 @@ def test_readme_command(clone, cmd):
         timeout=900,
     )
     assert proc.returncode == 0, f"{text}\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
+
+
+def test_readme_claims_table_is_the_committed_copy():
+    # The README's table between its markers is docs/readme/claims.md (rule readme writes
+    # both; the regression tests check that they are the current results).
+    from quatspline.study.report import readme_block
+
+    text = README.read_text(encoding="utf-8")
+    table = (REPO / "docs" / "readme" / "claims.md").read_text(encoding="utf-8").rstrip("\n")
+    assert readme_block(text, table) == text and table.count("\n") >= 4
+    assert "![theta_e vs travel" in text and (REPO / "docs/readme/fig3_error.png").is_file()
