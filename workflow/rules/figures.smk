@@ -39,7 +39,7 @@ rule paper_figures:
         # In the report under the paper geometry's category and on the landing page.
         [f"{RESULTS}/figures/{f}.{e}" for f in FIGURES for e in FIGURE_FILES],
     params:
-        out_dir=f"{RESULTS}/figures",
+        out_dir=lambda w, output: str(Path(output[0]).parent),
     log:
         f"{LOGS}/figures/paper_figures.log",
     shell:
