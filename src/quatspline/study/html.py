@@ -30,6 +30,7 @@ _LANDING_STYLE = (
 _STYLE = """
 table { border-collapse: collapse; margin: 8px 0; }
 th, td { border: 1px solid #ccc; padding: 3px 6px; text-align: left; vertical-align: top; }
+td { white-space: nowrap; } td.long { white-space: normal; min-width: 16em; }
 th { background: #f0f0f0; position: sticky; top: 0; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 tr.reproduced td.verdict { background: #d9f2d9; }
@@ -72,6 +73,8 @@ def table_html(df: pd.DataFrame, verdict_column: str | None = None) -> str:
             klass = []
             if num:
                 klass.append("num")
+            elif len(text) > 40:
+                klass.append("long")
             if col == verdict_column:
                 klass.append("verdict")
                 cls = f' class="{str(v).replace(" ", "-")}"'
