@@ -77,7 +77,8 @@ def _id(cmd):
 
 
 def _match(table, text):
-    return next((why for pattern, why in table if re.search(pattern, text)), None)
+    command = re.sub(r"\s+#.*$", "", text)  # without its trailing comment
+    return next((why for pattern, why in table if re.search(pattern, command)), None)
 
 
 @pytest.fixture(scope="module")

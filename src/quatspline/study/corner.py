@@ -39,6 +39,51 @@ _VIEWS = ((1, 2, "front view (y-z)"), (0, 1, "top view (x-y)"), (0, 2, "side vie
 _AXES = "xyz"
 
 
+# Label offsets tried in turn (points; alignment), the first that overlaps no placed label wins.
+_OFFSETS = (
+    ((4, 3), "left", "bottom"),
+    ((4, -3), "left", "top"),
+    ((-4, 3), "right", "bottom"),
+    ((-4, -3), "right", "top"),
+    ((4, 12), "left", "bottom"),
+    ((4, -12), "left", "top"),
+)
+
+
+def _groups(xyz, h, v):
+    """Points of one view as ``(position, names)``; points closer than 12 mm share a label."""
+    groups: list[tuple[np.ndarray, list[str]]] = []
+    for k, p in xyz.items():
+        q = np.array([p[h], p[v]])
+        for at, names in groups:
+            if np.linalg.norm(at - q) < 12.0:
+                names.append(k)
+                break
+        else:
+            groups.append((q, [k]))
+    return groups
+
+
+def _place_labels(fig, ax, groups):
+    """Annotate each group of points where its label overlaps no label placed before."""
+    fig.canvas.draw()  # fixes the limits, so display coordinates hold
+    placed = []
+    for at, names in groups:
+        text = " / ".join(names)
+        for (dx, dy), ha, va in _OFFSETS:
+            t = ax.annotate(
+                text, at, xytext=(dx, dy), textcoords="offset points", fontsize=7, ha=ha, va=va
+            )
+            box = t.get_window_extent(fig.canvas.get_renderer())
+            if not any(box.overlaps(b) for b in placed):
+                break
+            t.remove()
+        else:
+            t = ax.annotate(text, at, xytext=(4, 3), textcoords="offset points", fontsize=7)
+            box = t.get_window_extent(fig.canvas.get_renderer())
+        placed.append(box)
+
+
 def corner_points(geometry_yaml) -> pd.DataFrame:
     """The file's hardpoints in mm: columns ``point, x_mm, y_mm, z_mm``, in the file's order."""
     data = yaml.safe_load(Path(geometry_yaml).read_text(encoding="utf-8"))
@@ -75,21 +120,8 @@ def corner_figure(geometry_yaml, stem, title: str | None = None):
                 c, e = xyz["wheel_center"], xyz["wheel_center"] + 120.0 * spin
                 ax.plot([c[h], e[h]], [c[v], e[v]], color="C3", linewidth=1.2, label="spin axis")
                 ax.plot(e[h], e[v], "o", color="C3", markersize=3)
-            # Points that coincide in this view share one label.
-            groups: list[tuple[np.ndarray, list[str]]] = []
-            for k, p in xyz.items():
-                q = np.array([p[h], p[v]])
-                for at, names in groups:
-                    if np.linalg.norm(at - q) < 12.0:
-                        names.append(k)
-                        break
-                else:
-                    groups.append((q, [k]))
-            for at, names in groups:
+            for at, _ in _groups(xyz, h, v):
                 ax.plot(at[0], at[1], "o", color="black", markersize=4)
-                ax.annotate(
-                    " / ".join(names), at, xytext=(4, 4), textcoords="offset points", fontsize=7
-                )
             ax.set_aspect("equal", adjustable="datalim")
             ax.set_xlabel(f"{_AXES[h]} (mm)")
             ax.set_ylabel(f"{_AXES[v]} (mm)")
@@ -100,4 +132,6 @@ def corner_figure(geometry_yaml, stem, title: str | None = None):
             "y left, z up)",
             fontsize=10,
         )
+        for ax, (h, v, _) in zip(axes, _VIEWS, strict=True):
+            _place_labels(fig, ax, _groups(xyz, h, v))
         return save_figure(fig, stem, pts)
