@@ -51,7 +51,7 @@ rule report:
 
 localrules:
     config_record,
-    report_table,
+    report_tables,
     report_landing,
     summary,
     paper_figures,
@@ -59,23 +59,24 @@ localrules:
     solver_study,
 
 
-rule report_table:
-    # A table as an HTML page: the report shows HTML inline, CSV only as a download.
+rule report_tables:
+    # The tables as HTML pages: the report shows HTML inline, CSV only as a download.
     input:
-        table=f"{RESULTS}/{{table}}.csv",
+        tables=[f"{RESULTS}/{t}.csv" for t in REPORT_TABLES],
         code=lib("study/html.py"),
     output:
-        report(f"{RESULTS}/report/tables/{{table}}.html", category="Tables",
-               labels=lambda w: {"table": REPORT_TABLES[w.table]}),
+        [
+            report(f"{RESULTS}/report/tables/{t}.html", category="Tables",
+                   labels={"table": title})
+            for t, title in REPORT_TABLES.items()
+        ],
     params:
-        title=lambda w: REPORT_TABLES[w.table],
-        intro=lambda w: table_intro(w.table),
-    wildcard_constraints:
-        table="|".join(REPORT_TABLES),
+        titles=list(REPORT_TABLES.values()),
+        intros=[table_intro(t) for t in REPORT_TABLES],
     log:
-        f"{LOGS}/report/{{table}}_table.log",
+        f"{LOGS}/report/tables.log",
     script:
-        "../scripts/report_table.py"
+        "../scripts/report_tables.py"
 
 
 rule report_landing:
