@@ -44,7 +44,7 @@ def test_landing_page_renders_claims_and_figures(tmp_path):
     landing_rst(_claims(tmp_path), [(tmp_path / "f.png", "Caption of f")], "From `x`.", out)
     text = out.read_text()
     assert max(len(line) for line in text.splitlines()) < 10_000  # docutils' line limit
-    body = publish_parts(text, writer_name="html")["html_body"]
+    body = publish_parts(text, writer="html")["html_body"]
     assert "1 reproduced, 1 not reproduced, 1 not tested" in body
     assert "Caption of f" in body and "data:image/png;base64" in body
     assert "System Message" not in body
