@@ -103,11 +103,10 @@ def clone(tmp_path_factory):
             copy_function=shutil.copy2,
             ignore=shutil.ignore_patterns("*-failed-diff.png", "report.html"),
         )
-        shutil.copytree(
-            REPO / ".snakemake" / "metadata",
-            work / ".snakemake" / "metadata",
-            copy_function=shutil.copy2,
-        )
+        # Snakemake's records of the outputs: `--report` leaves out files without them.
+        meta = REPO / ".snakemake" / "metadata"
+        if meta.is_dir():
+            shutil.copytree(meta, work / ".snakemake" / "metadata", copy_function=shutil.copy2)
     return work, full
 
 
