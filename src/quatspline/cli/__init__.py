@@ -45,12 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
     for mod in _subcommands():
         name = mod.__name__.rsplit(".", 1)[1].rstrip("_")
         summary = (mod.__doc__ or "").strip().splitlines()[0]
-        p = sub.add_parser(
-            name,
-            help=summary,
-            description=mod.__doc__,
-            formatter_class=argparse.RawDescriptionHelpFormatter,
-        )
+        p = sub.add_parser(name, help=summary, description=mod.__doc__,
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
         mod.add_arguments(p)
         p.set_defaults(_run=mod.run)
     return parser
