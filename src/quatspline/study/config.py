@@ -25,7 +25,7 @@ __all__ = [
 
 # Folders of results/ that a `run` name (results/{run}/) must not shadow.
 RESERVED_RUN_NAMES = frozenset(
-    {"truth", "datapoints", "fits", "figures", "rerun", "benchmarks", "design", "tables"}
+    {"truth", "datapoints", "fits", "figures", "rerun", "benchmarks", "design", "tables", "report"}
 )
 
 
