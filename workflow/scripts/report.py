@@ -34,6 +34,7 @@ with open(sm.log[0], "w") as sys.stderr:
         sm.output.report,
         sm.output.claims,
         extra,
+        sm.params.overrides,
         truth_check_csv=sm.input.truth_check,
         design_csvs=list(sm.input.design),
     )

@@ -1,0 +1,16 @@
+# A quick grid, an overlay on configs/config.yaml (about half a minute on 2 cores):
+#   snakemake --cores 2 --configfile configs/runs/quick.yaml
+# One geometry (paper_geometry and convergence.geometry follow it), n = 33, small studies;
+# outputs in results/quick/, beside the full grid's results/.
+run: quick
+geometries: [hmmwv_front]
+n_points: [33]
+convergence: {n_points: [9, 17, 33, 65], samples: 700}
+robustness: {steps_deg: [15, 90], spacing_ratios: [1, 10], n: 8, seeds: [0]}
+design:       # two tolerances, three strategies (the full grid designs five of each)
+  tolerances: [1.0e-6, 1.0e-7]
+  strategies: [constant-angle, end-refined, equidistributed]
+  boundaries: [paper, not-a-knot]
+  figure_tol: 1.0e-7
+  max_n: 1000
+  error_samples: 500
