@@ -1,0 +1,268 @@
+"""The wheel-centre pose: orientation and position of the upright against travel.
+
+:class:`PoseSpline` fits a look-up table's orientations with
+:class:`~quatspline.QuaternionBSpline` and its wheel-centre positions (mm)
+with a C2 cubic, :class:`scipy.interpolate.CubicSpline`, on the same knots
+(the data travels) and with the matching end condition:
+
+===============  ==============================================================
+orientation      position (``CubicSpline`` ``bc_type``)
+===============  ==============================================================
+``paper``        ``"natural"``: the paper's eq. (17)/(19) stand in for the
+                 natural spline's ``Q''(0) = Q''(n) = 0`` (its eq. 16), so the
+                 position gets the condition eq. (17)/(19) approximate
+``natural``      ``"natural"`` (zero second derivative)
+``clamped``      ``((1, start_velocity), (1, end_velocity))`` (mm/mm)
+``not-a-knot``   ``"not-a-knot"``
+===============  ==============================================================
+
+Travel in mm, positions in mm, angular rates in rad/mm (body frame unless
+``frame="space"``), quaternions scalar-last.
+
+Files: :meth:`PoseSpline.save` writes the orientation spline's own JSON file
+(:meth:`QuaternionBSpline.save`) and puts the position fit under its
+``metadata["pose"]`` (format :data:`POSE_FORMAT`, version
+:data:`POSE_VERSION`): the data travels, the bc, and the piecewise-polynomial
+coefficients of the fitted cubic, so a loaded pose evaluates bit-identically.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.interpolate import CubicSpline, PPoly
+
+from quatspline import _validate
+from quatspline.spline import QuaternionBSpline
+
+__all__ = ["POSE_FORMAT", "POSE_VERSION", "POSITION_BC", "PoseSpline"]
+
+POSE_FORMAT = "quatspline-pose"
+POSE_VERSION = 1
+#: The CubicSpline end condition of the position for each orientation boundary.
+POSITION_BC = {
+    "paper": "natural",
+    "natural": "natural",
+    "not-a-knot": "not-a-knot",
+    "clamped": "clamped",
+}
+
+
+def _position_bc(boundary, n, start_velocity, end_velocity):
+    bc = POSITION_BC[boundary]
+    if bc == "clamped":
+        if start_velocity is None or end_velocity is None:
+            raise ValueError(
+                "boundary='clamped' with wheel-centre positions needs start_velocity and "
+                "end_velocity (mm/mm, e.g. the table's wc_vx, wc_vy, wc_vz)"
+            )
+        sv = np.asarray(start_velocity, dtype=float).reshape(3)
+        ev = np.asarray(end_velocity, dtype=float).reshape(3)
+        return ((1, sv), (1, ev))
+    if bc == "not-a-knot" and n < 4:
+        return "natural"  # scipy's not-a-knot needs 4 points; 2-3 are covered by natural
+    return bc
+
+
+class PoseSpline:
+    """Orientation (quaternion B-spline) and wheel-centre position (C2 cubic) against travel.
+
+    Parameters
+    ----------
+    travel : array_like (n,)
+        Strictly increasing travel (mm).
+    rotations : Rotation or array_like (n, 4)
+        Orientations (arrays scalar-last).
+    wheel_centre : array_like (n, 3), optional
+        Wheel-centre positions (mm). Without them the pose has no position.
+    boundary : {"paper", "natural", "clamped", "not-a-knot"}
+        End condition of the orientation; the position uses
+        :data:`POSITION_BC` (module docstring).
+    solver : {"newton", "fixed-point"}
+        Orientation solver (fixed-point only with ``boundary="paper"``).
+    start_rate, end_rate : array_like (3,), optional
+        Body angular velocities (rad/mm) for ``boundary="clamped"``.
+    start_velocity, end_velocity : array_like (3,), optional
+        Wheel-centre velocities (mm/mm) for ``boundary="clamped"``.
+    **options
+        Further :class:`~quatspline.QuaternionBSpline` arguments (``tol``, ...).
+
+    Attributes
+    ----------
+    orientation : QuaternionBSpline
+    position : scipy.interpolate.PPoly or None
+        The wheel-centre cubic (a ``CubicSpline``), mm against mm.
+    position_bc : str or None
+        ``"natural"``, ``"not-a-knot"`` or ``"clamped"``.
+    """
+
+    def __init__(
+        self,
+        travel,
+        rotations,
+        wheel_centre=None,
+        boundary: str = "paper",
+        solver: str = "newton",
+        start_rate=None,
+        end_rate=None,
+        start_velocity=None,
+        end_velocity=None,
+        **options,
+    ):
+        self.orientation = QuaternionBSpline(
+            travel,
+            rotations,
+            boundary=boundary,
+            solver=solver,
+            start_rate=start_rate,
+            end_rate=end_rate,
+            **options,
+        )
+        self.position, self.position_bc = None, None
+        if wheel_centre is not None:
+            p = np.asarray(wheel_centre, dtype=float)
+            t = self.orientation.times
+            if p.shape != (t.size, 3):
+                raise ValueError(
+                    f"wheel_centre must have shape ({t.size}, 3) (one position per travel), "
+                    f"got {p.shape}"
+                )
+            if not np.all(np.isfinite(p)):
+                raise ValueError("wheel_centre contains NaN or inf")
+            bc = _position_bc(boundary, t.size, start_velocity, end_velocity)
+            self.position = CubicSpline(t, p, bc_type=bc, extrapolate=self.orientation.extrapolate)
+            self.position_bc = bc if isinstance(bc, str) else "clamped"
+
+    @classmethod
+    def from_table(cls, table, boundary: str = "paper", solver: str = "newton", **options):
+        """Fit a :class:`quatspline.tables.Table` (its end rates feed ``clamped``)."""
+        extra = {}
+        if boundary == "clamped":
+            if table.body_rate is None:
+                raise ValueError(
+                    f"{table.path}: boundary 'clamped' needs the end angular velocities, "
+                    "columns wx_body, wy_body, wz_body (rad/mm)"
+                )
+            extra = {"start_rate": table.body_rate[0], "end_rate": table.body_rate[-1]}
+            if table.wheel_centre is not None:
+                if table.wheel_centre_rate is None:
+                    raise ValueError(
+                        f"{table.path}: boundary 'clamped' with wheel-centre columns needs "
+                        "their end velocities, columns wc_vx, wc_vy, wc_vz (mm/mm)"
+                    )
+                extra |= {
+                    "start_velocity": table.wheel_centre_rate[0],
+                    "end_velocity": table.wheel_centre_rate[-1],
+                }
+        return cls(
+            table.travel, table.rotation, table.wheel_centre, boundary, solver, **extra, **options
+        )
+
+    @property
+    def times(self) -> np.ndarray:
+        """Data travels (mm), the knots of both fits."""
+        return self.orientation.times
+
+    @property
+    def has_position(self) -> bool:
+        """True if the table had wheel-centre columns."""
+        return self.position is not None
+
+    def __len__(self) -> int:
+        return len(self.orientation)
+
+    def __call__(self, t, order: int = 0, frame: str = "body"):
+        """The orientation or its angular derivatives (:meth:`QuaternionBSpline.__call__`)."""
+        return self.orientation(t, order, frame)
+
+    def wheel_centre(self, t, order: int = 0) -> np.ndarray:
+        """Wheel-centre position (mm, ``order=0``) or its derivative of ``order`` (mm/mm^k).
+
+        ``t`` is checked against the travel range like the orientation's.
+        """
+        if self.position is None:
+            raise ValueError("this pose spline has no wheel-centre positions (no wc_x, wc_y, wc_z)")
+        if isinstance(order, bool) or order not in (0, 1, 2, 3):
+            raise ValueError(f"order must be 0, 1, 2 or 3, got {order!r}")
+        s = self.orientation
+        tq = _validate.query_times(t, s.times[0], s.times[-1], s.extrapolate)
+        return self.position(tq, order)
+
+    def pose(self, t):
+        """``(Rotation, wheel centre in mm)`` at travel ``t`` (mm); position None without one."""
+        rot = self.orientation(t)
+        return rot, (self.wheel_centre(t) if self.has_position else None)
+
+    def velocity(self, t, frame: str = "body"):
+        """``(angular velocity rad/mm, wheel-centre velocity mm/mm)`` at ``t``.
+
+        The angular velocity is in the body frame unless ``frame="space"``;
+        the wheel-centre velocity is None without positions.
+        """
+        w = self.orientation(t, 1, frame)
+        return w, (self.wheel_centre(t, 1) if self.has_position else None)
+
+    # Files ---------------------------------------------------------------------------------
+
+    def _pose_metadata(self) -> dict:
+        meta = {"format": POSE_FORMAT, "version": POSE_VERSION, "position": None}
+        if self.position is not None:
+            meta["position"] = {
+                "units": "mm",
+                "bc": self.position_bc,
+                "breakpoints": self.position.x.tolist(),
+                "coefficients": self.position.c.tolist(),  # (4, n - 1, 3), highest power first
+            }
+        return meta
+
+    def save(self, path, metadata: dict | None = None) -> None:
+        """Write the pose to ``path`` (JSON): the orientation spline file, position in metadata.
+
+        ``metadata`` (JSON-serialisable) is stored beside it, under
+        ``metadata["user"]``.
+        """
+        meta = {"pose": self._pose_metadata()}
+        if metadata is not None:
+            meta["user"] = metadata
+        self.orientation.save(path, metadata=meta)
+
+    @classmethod
+    def load(cls, path) -> PoseSpline:
+        """Read a file written by :meth:`save` (or a plain orientation spline file).
+
+        Raises
+        ------
+        ValueError
+            For a corrupt file or a pose written by a newer format version.
+        """
+        orientation = QuaternionBSpline.load(path)
+        meta = getattr(orientation, "metadata", None) or {}
+        pose = meta.get("pose") if isinstance(meta, dict) else None
+        self = cls.__new__(cls)
+        self.orientation, self.position, self.position_bc = orientation, None, None
+        self.metadata = meta.get("user") if isinstance(meta, dict) else None
+        if pose is None:
+            return self
+        try:
+            if pose["format"] != POSE_FORMAT:
+                raise ValueError(f"metadata 'pose' has format {pose['format']!r}")
+            version = pose["version"]
+            if not isinstance(version, int) or version < 1:
+                raise ValueError(f"bad pose version {version!r}")
+            if version > POSE_VERSION:
+                raise ValueError(
+                    f"pose format version {version} is newer than this quatspline reads "
+                    f"({POSE_VERSION}); upgrade quatspline"
+                )
+            pos = pose["position"]
+            if pos is not None:
+                x = np.array(pos["breakpoints"], dtype=float)
+                c = np.array(pos["coefficients"], dtype=float)
+                if not np.array_equal(x, orientation.times):
+                    raise ValueError("position breakpoints differ from the orientation's knots")
+                if c.shape != (4, x.size - 1, 3) or not np.all(np.isfinite(c)):
+                    raise ValueError(f"position coefficients of shape {c.shape}")
+                self.position = PPoly(c, x, extrapolate=orientation.extrapolate)
+                self.position_bc = str(pos["bc"])
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ValueError(f"{path}: corrupt pose data: {exc}") from None
+        return self
