@@ -70,15 +70,18 @@ class ErrorReport:
     worst_wheel_centre_travel_mm: float | None = None
 
     def as_dict(self) -> dict:
-        """JSON-ready dict: ``max_error_rad`` (truth) or ``estimated_max_error_rad``."""
+        """JSON-ready dict: ``max_error_rad`` (truth) or ``estimated_max_error_rad`` first."""
         d = asdict(self)
-        d["interval_errors"] = [float(v) for v in self.interval_errors]
+        prefix = "estimated_" if self.method == "estimate" else ""
         k, lo, hi = self.worst_interval
-        d["worst_interval"] = {"index": int(k), "travel_lo_mm": lo, "travel_hi_mm": hi}
-        if self.method == "estimate":
-            d["estimated_max_error_rad"] = d.pop("max_error_rad")
-            d["estimated_max_wheel_centre_error_mm"] = d.pop("max_wheel_centre_error_mm")
-        return d
+        head = {
+            f"{prefix}max_error_rad": d.pop("max_error_rad"),
+            f"{prefix}max_wheel_centre_error_mm": d.pop("max_wheel_centre_error_mm"),
+            "worst_interval": {"index": int(k), "travel_lo_mm": lo, "travel_hi_mm": hi},
+        }
+        d.pop("worst_interval")
+        d["interval_errors"] = [float(v) for v in self.interval_errors]
+        return {**head, **d}
 
     def summary_line(self) -> str:
         """One human-readable line: the error and the worst interval."""
@@ -178,7 +181,9 @@ def _richardson(d1, d2, r1, r2):
     return p, d1 / (r1**p - 1.0)
 
 
-def estimate_error(table, boundary: str = "paper", solver: str = "newton", **options) -> ErrorReport:
+def estimate_error(
+    table, boundary: str = "paper", solver: str = "newton", **options
+) -> ErrorReport:
     """Estimate the max interpolation error of ``table`` without a truth (module docstring).
 
     ``table`` is a :class:`quatspline.tables.Table`; ``boundary``, ``solver``

@@ -124,7 +124,9 @@ def _read_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
     except IsADirectoryError:
         raise TableError(f"{path}: is a directory, not a CSV file") from None
     except UnicodeDecodeError as exc:
-        raise TableError(f"{path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
+        raise TableError(
+            f"{path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})"
+        ) from None
     except OSError as exc:
         raise TableError(f"{path}: cannot read: {exc.strerror or exc}") from None
     header, rows = None, []
@@ -173,6 +175,10 @@ def _numbers(path, header, rows, columns: list[int]) -> np.ndarray:
             )
         for c, col in enumerate(columns):
             cell = fields[col].strip()
+            if not cell:
+                raise TableError(
+                    f"{path}, line {lineno}, column {header[col]!r}: empty cell (a missing value)"
+                )
             try:
                 value = float(cell)
             except ValueError:
@@ -269,8 +275,9 @@ def read_table(
     if np.any(step <= 0.0):
         k = int(np.flatnonzero(step <= 0.0)[0])
         raise TableError(
-            f"{path}, line {rows[k + 1][0]}, column {time_column!r}: travel {travel[k + 1]!r} "
-            f"after {travel[k]!r} (line {rows[k][0]}); travel must be strictly increasing"
+            f"{path}, line {rows[k + 1][0]}, column {time_column!r}: travel "
+            f"{float(travel[k + 1])!r} after {float(travel[k])!r} (line {rows[k][0]}); travel "
+            "must be strictly increasing"
         )
     raw = _numbers(path, header, rows, i_rot)
     rotation = _rotations(path, header, rows, i_rot, kind, raw, scalar_first, euler, degrees)

@@ -1,0 +1,58 @@
+"""Fit a look-up table and save the spline (orientation and wheel centre) as JSON.
+
+The table is a CSV with a travel column (mm) and the orientation as
+quaternions (qx,qy,qz,qw scalar-last, the suite's own datapoints CSVs load as
+they are), rotation matrices (r11..r33) or Euler angles (--euler SEQ). With
+wheel-centre columns wc_x,wc_y,wc_z (mm) the positions are fitted too, with a
+C2 cubic on the same knots. SPLINE.json is the orientation spline's file
+(QuaternionBSpline.load reads it) with the wheel-centre fit and the table's
+column layout in its metadata; `quatspline eval` evaluates it.
+
+Example:
+  quatspline fit results/datapoints/sedan/constant-angle_n33.csv -o sedan.json
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from quatspline.cli._table import add_fit_options, add_table_options, fit_pose, read_user_table
+
+ORDER = 10
+
+
+def add_arguments(parser) -> None:
+    """Options of ``quatspline fit``."""
+    add_table_options(parser)
+    parser.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        metavar="SPLINE.json",
+        help="where to write the fitted spline (JSON)",
+    )
+    add_fit_options(parser)
+
+
+def run(args) -> int:
+    """Read, fit, save; one line on stdout says what was written."""
+    table = read_user_table(args.table, args)
+    pose = fit_pose(table, args.boundary, args.solver)
+    meta = {
+        "table": str(args.table),
+        "time_column": table.time_column,
+        "rows": len(table),
+        "wheel_centre": pose.has_position,
+    }
+    out = Path(args.output)
+    if out.parent != Path("."):
+        out.parent.mkdir(parents=True, exist_ok=True)
+    pose.save(out, metadata=meta)
+    s = pose.orientation
+    extra = f", wheel centre ({pose.position_bc} cubic)" if pose.has_position else ""
+    print(
+        f"{out}: {len(table)} points, travel [{s.times[0]:g}, {s.times[-1]:g}] mm, boundary "
+        f"{s.boundary}, solver {s.solver} ({s.iterations} iterations, residual "
+        f"{s.residual:.2g} rad){extra}"
+    )
+    return 0
