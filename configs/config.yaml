@@ -46,3 +46,17 @@ robustness:
   seeds: [0, 1]
 
 claims: paper/claims.yaml
+
+# Users' own look-up tables: a name, a CSV in any layout `quatspline fit` reads (`options`:
+# time_column, orientation, columns, scalar_first, euler, degrees) and an optional dense
+# truth CSV (travel, qx..qw or r11..r33, optional wc_x..wc_z). They run through the variants
+# that apply to one set of points (nonuniform, uniform-index), every boundary (clamped only
+# with end-rate columns), solver and peer; results in results/tables/{name}/, figures in
+# results/figures/tables/{name}/, the error check in results/tables.csv and the report.
+# Without `truth` the report shows the error estimated from the table alone.
+# The example, made by `python -m quatspline.study.example_table configs/tables`: the sedan's
+# exact model at 40 Chebyshev-Lobatto travels as rotation matrices and wheel centres.
+tables:
+  - name: sedan_rig
+    csv: configs/tables/sedan_rig.csv
+    truth: configs/tables/sedan_rig_truth.csv

@@ -63,6 +63,7 @@ def all_outputs():
     out += [f"{RESULTS}/figures/{f}.{e}" for f in FIGURES + ["geometries"] for e in FIGURE_FILES]
     out += [f"{RESULTS}/rerun/{g}_n{n}.rrd" for g in GEOMETRIES for n in NS]
     out += STUDY_OUTPUTS
+    out += table_outputs()
     return out
 
 
@@ -72,3 +73,30 @@ STUDY_OUTPUTS = [
     f"{RESULTS}/robustness.csv",
     f"{RESULTS}/solver_study.csv",
 ] + [f"{RESULTS}/figures/{f}.{e}" for f in ("convergence", "robustness") for e in FIGURE_FILES]
+
+
+# Users' look-up tables (config key `tables`; rules in tables.smk).
+TABLES = {t["name"]: t for t in config.get("tables") or []}
+TRUTH_TABLES = [name for name, t in TABLES.items() if t.get("truth")]
+TABLE_NAMES = "|".join(TABLES) or "(?!)"  # "(?!)" never matches: no tables
+TRUTH_TABLE_NAMES = "|".join(TRUTH_TABLES) or "(?!)"
+TABLE_CASE_TABLES = ["summary", "errors", "controls", "diagnostics", "check"]
+TABLE_FIGURES = ["check", "solver_convergence"]
+TABLE_ERROR_FIGURES = ["fig3_error", "boundary_conditions", "knots"] + (
+    ["peers"] if config["peers"] else []
+)
+TABLE_CODE = lib(*CORE, "tables.py", "pose.py", "accuracy.py", "study/user_tables.py",
+                 "study/case.py", "study/variants.py", "study/errors.py", "study/peers.py",
+                 "study/methods.py", "study/wheel_centre.py")
+
+
+def table_outputs():
+    if not TABLES:
+        return []
+    out = [f"{RESULTS}/tables.csv"]
+    out += [f"{RESULTS}/tables/{t}/{k}.csv" for t in TABLES for k in TABLE_CASE_TABLES]
+    out += [f"{RESULTS}/figures/tables/{t}/{f}.{e}" for t in TABLES for f in TABLE_FIGURES
+            for e in FIGURE_FILES]
+    out += [f"{RESULTS}/figures/tables/{t}/{f}.{e}" for t in TRUTH_TABLES
+            for f in TABLE_ERROR_FIGURES for e in FIGURE_FILES]
+    return out

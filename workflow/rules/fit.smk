@@ -6,7 +6,7 @@ rule fit_case:
         truth=f"{RESULTS}/truth/{{geometry}}.csv",
         datapoints=lambda w: datapoints(w.geometry, ns=[int(w.n)]),
         code=lib(*CORE, "study/case.py", "study/variants.py", "study/errors.py",
-                 "study/peers.py", "study/steps.py"),
+                 "study/peers.py", "study/steps.py", "study/wheel_centre.py", "pose.py"),
     output:
         **{name: case_table(name) for name in CASE_TABLES},
     params:

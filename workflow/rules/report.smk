@@ -22,6 +22,7 @@ rule report:
         orders=f"{RESULTS}/convergence_orders.csv",
         robustness=f"{RESULTS}/robustness.csv",
         solver_study=f"{RESULTS}/solver_study.csv",
+        tables=[f"{RESULTS}/tables.csv"] if TABLES else [],
         code=lib("study/claims.py", "study/report.py", "study/steps.py"),
     output:
         report=report(f"{RESULTS}/report.md", category="Tables", caption="../report/report.rst"),

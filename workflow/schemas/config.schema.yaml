@@ -101,6 +101,27 @@ properties:
         items: {type: integer, minimum: 0}
     required: [steps_deg, spacing_ratios, n, seeds]
   claims: {type: string}
+  tables:
+    type: array
+    description: users' look-up tables (see configs/config.yaml)
+    items:
+      type: object
+      additionalProperties: false
+      properties:
+        name: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
+        csv: {type: string}
+        truth: {type: string}
+        options:
+          type: object
+          additionalProperties: false
+          properties:
+            time_column: {type: string}
+            orientation: {enum: [quaternion, matrix, euler]}
+            columns: {type: array, items: {type: string}}
+            scalar_first: {type: boolean}
+            euler: {type: string}
+            degrees: {type: boolean}
+      required: [name, csv]
 required: [geometry_dir, geometries, paper_geometry, travel_range, truth_samples, n_points,
            constant_angle_rtol, variants, boundaries, solvers, tol, max_iter, paper_method,
            interior, peers, convergence, robustness, claims]

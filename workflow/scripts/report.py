@@ -24,6 +24,16 @@ with open(sm.log[0], "w") as sys.stderr:
             sm.input.robustness,
         ),
     }
+    if sm.input.tables:
+        extra["Your own tables: estimated and measured error"] = (
+            "Users' look-up tables (config key `tables`), Newton fits per end condition: the max "
+            "error estimated from the table alone (`quatspline check`: refits on every second "
+            "and fourth point, extrapolated with the observed order), the measured one against "
+            "the table's dense truth where it has one (n/a without), estimate / measured, and "
+            "the wheel-centre error (mm). Per table: results/tables/{name}/, figures in "
+            "results/figures/tables/{name}/.",
+            sm.input.tables[0],
+        )
     report(
         sm.params.config,
         sm.input.summary,

@@ -19,6 +19,7 @@ from quatspline.continuity import knot_jumps
 from quatspline.metrics import angle_between
 from quatspline.study.errors import interior_mask, mean_spacing_angle
 from quatspline.study.variants import Fit, fit_variant, rotations_of
+from quatspline.study.wheel_centre import wheel_centre_error
 
 __all__ = ["SUMMARY_COLUMNS", "CaseTables", "run_case"]
 
@@ -43,6 +44,7 @@ SUMMARY_COLUMNS = [
     "residual_rad",
     "converged",
     "fit_seconds",
+    "wc_max_err_mm",
 ]
 
 
@@ -150,6 +152,11 @@ def run_case(
                 acceleration_jump=aj,
                 jerk_jump=jj,
             )
+            wc_err = wheel_centre_error(spec, dp, truth)
+            if wc_err is None:
+                wc_err = np.full(x.size, np.nan)
+            else:
+                row["wc_max_err_mm"] = float(wc_err.max())
             errors.append(
                 pd.DataFrame(
                     {
@@ -159,6 +166,7 @@ def run_case(
                         "travel_mm": x,
                         "theta_e": te,
                         "err_rad": err,
+                        "wc_err_mm": wc_err,
                     }
                 )
             )

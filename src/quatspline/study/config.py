@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 __all__ = ["RESERVED_RUN_NAMES", "check_config", "check_yaml", "geometry_path"]
 
 # Folders of results/ that a `run` name (results/{run}/) must not shadow.
@@ -93,3 +95,32 @@ def check_config(config: dict, base: str | Path = ".") -> None:
             f"config key 'interior': first={first}, last_from_end={last} leaves no interior for "
             f"n = {min(config['n_points'])}"
         )
+    check_tables(config, base)
+
+
+def check_tables(config: dict, base: str | Path = ".") -> None:
+    """Raise ValueError naming the key if a user table (``tables``) cannot be read.
+
+    Names must be unique; each CSV (and truth) must load with its ``options``
+    and the table must have the rows the error estimate needs.
+    """
+    from quatspline.study.user_tables import load_entry
+
+    names = [t["name"] for t in config.get("tables") or []]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ValueError(f"config key 'tables': name {dup[0]!r} appears more than once")
+    for k, entry in enumerate(config.get("tables") or []):
+        key = f"config key 'tables[{k}]' ({entry['name']})"
+        try:
+            table, truth = load_entry(entry, base)
+        except (ValueError, TypeError) as exc:
+            raise ValueError(f"{key}: {exc}") from None
+        if len(table) < 13:
+            raise ValueError(f"{key}: {len(table)} rows; the error estimate needs at least 13")
+        if truth is not None and not np.any(
+            (truth.travel >= table.travel[0]) & (truth.travel <= table.travel[-1])
+        ):
+            raise ValueError(
+                f"{key}: the truth {entry['truth']} does not overlap the table's travel"
+            )

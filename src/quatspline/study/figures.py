@@ -128,7 +128,7 @@ def _panels_per_n(errors: dict, where: dict, by: str, values, stem, legend: str,
     data = data[data[by].isin(list(values))][["n", by, "travel_mm", "theta_e"]]
     with style():
         fig, axes = plt.subplots(
-            1, len(ns), figsize=(3.2 * len(ns), 3.6), sharey=True, squeeze=False
+            1, len(ns), figsize=(max(3.2 * len(ns), 5.5), 3.6), sharey=True, squeeze=False
         )
         for ax, n in zip(axes[0], ns, strict=True):
             for v in values:

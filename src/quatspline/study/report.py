@@ -113,6 +113,7 @@ def write_report(
                     "datapoint_max_err",
                     "iterations",
                     "residual_rad",
+                    "wc_max_err_mm",
                 ]
             ].rename(
                 columns={
@@ -124,6 +125,7 @@ def write_report(
                     "datapoint_max_err": "theta_e at data",
                     "iterations": "sweeps",
                     "residual_rad": "residual (rad)",
+                    "wc_max_err_mm": "wheel centre max err (mm)",
                 }
             )
         ),
