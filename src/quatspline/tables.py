@@ -159,9 +159,9 @@ def _find(path, header, names, why: str) -> list[int]:
         close = difflib.get_close_matches(name, header, n=1)
         if not close:
             close = [c for c in header if c.lower() == name.lower()]
-        hint = f"; did you mean {close[0]!r}?" if close else ""
+        hint = f"; did you mean {close[0]!r}? " if close else ". "
         raise TableError(
-            f"{path}: missing column {name!r} ({why}){hint} Columns: {', '.join(header)}"
+            f"{path}: missing column {name!r} ({why}){hint}The file has: {', '.join(header)}"
         )
     return idx
 
