@@ -3,7 +3,8 @@ r"""End conditions of the quaternion B-spline as residual equations.
 Each boundary condition adds one 3-vector equation at each end, so that the
 ``n`` interpolation conditions and the two end equations determine the
 ``n + 2`` control points ``q_{-1}, ..., q_n``. Residuals are made
-dimensionless (rad) by the end segment length ``h``:
+dimensionless (rad) by the end segment length ``h`` (computed in units of
+``h``: no power of ``h`` is formed, so any time scale works):
 
 * ``"paper"``: eq. (17) and (19) of Houdek et al.,
   :math:`q_{-1} = Q_0 (Q_0^{-1} Q_1)^{-1}`, :math:`q_n = Q_{n-1} (Q_{n-2}^{-1} Q_{n-1})`;
@@ -23,6 +24,7 @@ Jacobian in :mod:`quatspline.solvers`).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -86,37 +88,95 @@ class EndCondition:
         nseg = self.h.size
         return rel if self.side == "start" else nseg - 1 - rel
 
+
+    @property
+    def link_width(self) -> int:
+        """Number of links ``w_c`` in the window of a derivative condition."""
+        return self.width - 1
+
     def residual(self, window: np.ndarray) -> np.ndarray:
-        """Residual (rad) from a window (..., width, 4) of control points."""
+        """Residual (rad) from a window (..., width, 4) of control points (shortest-arc links)."""
         if self.kind == "paper":
             return _quat.log(_quat.mul(_quat.conj(self.target), window[..., 0, :]))
         links = _quat.log(_quat.mul(_quat.conj(window[..., :-1, :]), window[..., 1:, :]))
+        return self.residual_links(links)
+
+    def _derivatives(self, links: np.ndarray):
+        """Per evaluation point: basis derivatives and the curve's, in units of ``h``.
+
+        Time is measured in units of the end segment's length ``h``, so the
+        values are ``h^k`` times the k-th derivatives, computed without
+        forming ``h^k`` (no overflow or underflow at any time scale).
+        """
         theta2 = _quat.dot3(links, links)
-        values = []
+        batch = links.shape[:-2]
+        out = []
+        for beta, off, order in self._points:
+            lk = links[..., off : off + 3, :].reshape(-1, 3, 3)
+            t2 = theta2[..., off : off + 3].reshape(-1, 3)
+            b = np.broadcast_to(beta, (beta.shape[0], lk.shape[0], 3))
+            q_prev = np.zeros((lk.shape[0], 4), dtype=lk.dtype)  # unused: rates only
+            _, derivs = _kernel.evaluate(q_prev, lk, t2, b, order=order, rotation=False)
+            out.append((beta[:, 0], off, order, derivs[order - 1].reshape(*batch, 3)))
+        return out, self._h_ref
+
+    @functools.cached_property
+    def _h_ref(self) -> float:
+        return float(self.h[self._segment(0)])
+
+    @functools.cached_property
+    def _points(self):
+        """(basis derivatives, link window offset, order) of each evaluation point."""
+        out = []
         for rel, u, order in _POINTS[self.kind]:
             seg = self._segment(rel)
             if self.side == "end":
                 u = 1.0 - u
-            # Window offset of the segment's first control point q_{seg-1}.
-            if self.side == "start":
-                off = rel
-            else:
-                off = self.width - 4 - rel
+            # Window offset of the segment's first link Omega_seg.
+            off = rel if self.side == "start" else self.link_width - 3 - rel
             beta = _kernel.basis_derivatives(
-                self.coeffs[seg][None], np.array([u]), self.h[seg : seg + 1], order
+                self.coeffs[seg][None], np.array([u]), np.array([self.h[seg] / self._h_ref]), order
             )
-            batch = window.shape[:-2]
-            q_prev = window[..., off, :].reshape(-1, 4)
-            lk = links[..., off : off + 3, :].reshape(-1, 3, 3)
-            t2 = theta2[..., off : off + 3].reshape(-1, 3)
-            b = np.broadcast_to(beta, (beta.shape[0], lk.shape[0], 3))
-            _, derivs = _kernel.evaluate(q_prev, lk, t2, b, order=order, rotation=False)
-            values.append(derivs[order - 1].reshape(*batch, 3))
-        h = self.h[self._segment(0)]
+            out.append((beta, off, order))
+        return out
+
+    def residual_links(self, links: np.ndarray) -> np.ndarray:
+        """Residual (rad) from a window (..., link_width, 3) of link vectors (any length).
+
+        Natural: ``h^2 omega_dot``; clamped: ``h (omega - omega_given)``;
+        not-a-knot: ``h^3 (omega_ddot_left - omega_ddot_right)``, with ``h``
+        the end segment's length: scale-free in time.
+        """
+        values, h_ref = self._derivatives(links)
         if self.kind == "natural":
-            return values[0] * h**2
+            return values[0][3]
         if self.kind == "clamped":
-            return (values[0] - self.target) * h
+            return values[0][3] - self.target * h_ref
         # not-a-knot: jerk at the inner knot from both sides (left minus right).
-        left, right = (values[0], values[1]) if self.side == "start" else (values[1], values[0])
-        return (left - right) * h**3
+        v0, v1 = values[0][3], values[1][3]
+        return v0 - v1 if self.side == "start" else v1 - v0
+
+    def scale_links(self, links: np.ndarray) -> float:
+        """Magnitude of the terms summed in :meth:`residual_links` (its rounding scale).
+
+        ``S_1 = sum_m |beta'_m| |w_m|``, ``S_2 = sum |beta''_m| |w_m| + S_1^2``,
+        ``S_3 = sum |beta'''_m| |w_m| + 3 S_1 S_2 + S_1^3`` (units of the end
+        spacing), summed over the evaluation points; the solvers compare the
+        residual divided by ``max(1, scale)`` with their tolerance.
+        """
+        links = np.real(links)
+        theta = np.sqrt(_quat.dot3(links, links))
+        values, h_ref = self._derivatives(links)
+        total = 0.0
+        if self.kind == "clamped":
+            total += float(np.sqrt(np.sum(self.target**2))) * h_ref
+        for beta, off, order, _ in values:
+            th = theta[off : off + 3]
+            s = [float(np.sum(np.abs(beta[k]) * th)) for k in range(1, order + 1)]
+            scale = s[0]
+            if order >= 2:
+                scale = s[1] + s[0] ** 2
+            if order >= 3:
+                scale = s[2] + 3.0 * s[0] * (s[1] + s[0] ** 2) + s[0] ** 3
+            total += scale
+        return total

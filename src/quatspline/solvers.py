@@ -304,18 +304,54 @@ def _banded_system_from_state(state, start, end, left_jr_inv=True):
     return ab_f, band
 
 
+def _end_measure(cond: EndCondition, res, links_of_window):
+    """Scale-free size of an end residual: rad for ``paper``, else relative to its terms."""
+    size = _norm(res)
+    if cond.kind == "paper":
+        return size
+    return size / max(1.0, cond.scale_links(links_of_window()))
+
+
+def _state_links(state, lo, hi):
+    return np.stack([c[lo:hi] for c in state.links], axis=1)
+
+
+def _measure(state, f, start, end):
+    """(max over all equations, max interpolation angle) of the residual vector ``f``."""
+    r = f[3:-3]
+    interp = float(np.sqrt(np.max(r[0::3] ** 2 + r[1::3] ** 2 + r[2::3] ** 2))) if r.size else 0.0
+    m = state.link_t2.size
+    es = _end_measure(start, f[:3], lambda: _state_links(state, 0, start.link_width))
+    ee = _end_measure(end, f[-3:], lambda: _state_links(state, m - end.link_width, m))
+    return max(interp, es, ee), interp
+
+
+#: Where no step decreases the residual any more (its rounding floor), a curve
+#: that interpolates to ``tol`` is accepted if its end conditions hold to this
+#: many times ``tol`` (scale-free measure).
+ROUNDING_FLOOR = 100.0
+#: Smallest line-search factor of the shortest-arc Newton before it hands over
+#: to the free-link solver (damped steps: far from a solution it can reach).
+MIN_DAMPING = 0.1
+
+
 def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, max_iter):
-    """Newton's method on the Lie algebra with a banded solve per step.
+    """Newton's method on the Lie algebra with a banded solve per step (shortest-arc links).
 
     ``controls`` (n + 2, 4) is the initial guess (modified copy returned). The
-    history holds the max absolute residual (rad) over all equations after each
-    step, index 0 being the initial guess. A step that does not decrease the
-    residual norm is halved (up to 30 times) before giving up.
+    history holds the convergence measure after each step, index 0 being the
+    initial guess: the max over the interpolation angles (rad) and the
+    scale-free end residuals (:meth:`quatspline.boundary.EndCondition.scale_links`).
+    A step that does not decrease the residual norm is halved (up to 30
+    times); if none does, the curve is accepted when it interpolates to ``tol``
+    and its end conditions hold to ``ROUNDING_FLOOR * tol`` (the rounding
+    floor), else :class:`ConvergenceError` is raised.
     """
     fit = _fastfit.Interpolation(data, a, b)
     state = fit.state(np.asarray(controls, dtype=float).T)
     f = _residual_from_state(state, start, end)
-    history = [float(np.max(np.abs(f)))]
+    meas, interp = _measure(state, f, start, end)
+    history = [meas]
     for it in range(1, max_iter + 1):
         if history[-1] <= tol:
             return SolveResult(state.qc.T.copy(), it - 1, history)
@@ -323,8 +359,13 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
         ab, band = _banded_system_from_state(state, start, end, left_jr_inv=False)
         _, _, dx, info = dgbsv(band, band, ab, -f, overwrite_ab=True)
         if info != 0 or not np.all(np.isfinite(dx)):
+            why = (
+                f"singular Jacobian (LAPACK gbsv info={info})"
+                if info != 0
+                else "the Newton step is not finite (the Jacobian is numerically singular)"
+            )
             raise ConvergenceError(
-                f"Newton step failed: singular Jacobian (LAPACK gbsv info={info})",
+                f"Newton step failed: {why}",
                 iterations=it - 1,
                 residual=history[-1],
                 history=history,
@@ -334,23 +375,41 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
         step = 1.0
         for _ in range(30):
             trial = fit.state(_fastfit.step_controls(state.qc, dx, step))
-            if trial.links_ok(MAX_LINK_ANGLE):
-                f_trial = _residual_from_state(trial, start, end)
-                if _norm(f_trial) < norm0:
-                    break
+            if not trial.links_ok(MAX_LINK_ANGLE):
+                raise ConvergenceError(
+                    f"a step between neighbouring control points neared pi after {it - 1} "
+                    "Newton steps: the curve needs links beyond the shortest arc",
+                    iterations=it - 1,
+                    residual=history[-1],
+                    history=history,
+                )
+            f_trial = _residual_from_state(trial, start, end)
+            if _norm(f_trial) < norm0:
+                break
             step *= 0.5
+            if step < MIN_DAMPING and interp > tol:
+                raise ConvergenceError(
+                    f"Newton step damped below {MIN_DAMPING:g} after {it - 1} steps "
+                    f"(residual {history[-1]:.3g} rad): far from a shortest-arc solution",
+                    iterations=it - 1,
+                    residual=history[-1],
+                    history=history,
+                )
         else:
+            if interp <= tol and history[-1] <= ROUNDING_FLOOR * tol:
+                return SolveResult(state.qc.T.copy(), it - 1, history)
             worst = float(np.sqrt(np.max(state.link_t2)))
             raise ConvergenceError(
                 f"Newton stagnated at residual {history[-1]:.3g} rad after {it - 1} steps "
                 f"(tol={tol:g}): no step along the Newton direction decreases it; largest "
-                f"step between control points {worst:.4g} rad (pi is the limit)",
+                f"step between control points {worst:.4g} rad (pi is the limit of shortest arcs)",
                 iterations=it - 1,
                 residual=history[-1],
                 history=history,
             )
         state, f = trial, f_trial
-        history.append(float(np.max(np.abs(f))))
+        meas, interp = _measure(state, f, start, end)
+        history.append(meas)
     q = state.qc.T.copy()
     if history[-1] <= tol:
         return SolveResult(q, max_iter, history)

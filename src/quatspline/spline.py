@@ -14,7 +14,7 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.transform import Rotation
 
-from quatspline import _fastfit, _kernel, _quat, _validate
+from quatspline import _fastfit, _freelink, _kernel, _quat, _validate
 from quatspline._fasteval import SegmentTable
 from quatspline.basis import (
     KNOT_EXTENSIONS,
@@ -23,7 +23,8 @@ from quatspline.basis import (
     interpolation_weights,
 )
 from quatspline.boundary import BOUNDARIES, EndCondition
-from quatspline.solvers import fixed_point, newton
+from quatspline.errors import ConvergenceError
+from quatspline.solvers import SolveResult, fixed_point, newton
 
 __all__ = ["QuaternionBSpline", "SOLVERS", "BOUNDARIES"]
 
@@ -31,6 +32,42 @@ SOLVERS = ("fixed-point", "newton")
 _DEFAULT_MAX_ITER = {"fixed-point": 1000, "newton": 50}
 _FRAMES = ("body", "space")
 _CHUNK = 4096  # query points per block of the reference kernel
+#: Max angle (rad) between an accepted curve and its data (or 10 tol if larger).
+CURVE_TOL = 1e-12
+# Data steps (rad) above which the shortest-arc Newton is not tried: its links
+# would reach pi almost at once (random rotations); free links go straight on.
+_SHORTEST_ARC_STEPS = 0.5 * np.pi
+
+
+def _solve_newton(data, a, b, start, end, tol, max_iter):
+    """Shortest-arc banded Newton; where it gives up, free-link Newton (links beyond pi).
+
+    Returns the solve result and the links (None: shortest arcs of the controls).
+    """
+    steps = _fastfit.relative_angles(data[:-1], data[1:])
+    if steps.size and float(np.max(steps)) > _SHORTEST_ARC_STEPS:
+        first = ConvergenceError("skipped: data steps above 90 degrees", iterations=0)
+    else:
+        try:
+            guess = _freelink.initial_state(data)[0]
+            return newton(guess, data, a, b, start, end, tol, max_iter), None
+        except ConvergenceError as err:
+            first = err
+    fl = _freelink.solve(data, a, b, start, end, tol, max_iter)
+    # One history: the first stage's from its initial guess, then each further step.
+    history = list(first.history) + list(fl.history[1:])
+    iterations = (first.iterations or 0) + fl.iterations
+    if not fl.converged:
+        raise ConvergenceError(
+            f"no interpolating curve found (boundary {start.kind!r}): shortest-arc Newton: "
+            f"{first}; free-link Newton: {fl.reason}. Try another boundary, more data points "
+            "between large rotation steps (steps near 180 degrees are ambiguous), or a larger "
+            "max_iter",
+            iterations=iterations,
+            residual=history[-1] if history else None,
+            history=history,
+        )
+    return SolveResult(fl.controls, iterations, history), fl.links
 
 
 class QuaternionBSpline:
@@ -172,36 +209,46 @@ class QuaternionBSpline:
             data[0], _quat.exp(_quat.log(_quat.mul(_quat.conj(data[0]), data[1])), -1.0)
         )
         q_end = _quat.mul(data[-1], _quat.exp(_quat.log(_quat.mul(_quat.conj(data[-2]), data[-1]))))
+        start, end = (
+            EndCondition(boundary, side, self._coeffs, self._h, target)
+            for side, target in (
+                ("start", q_start if boundary == "paper" else start_rate),
+                ("end", q_end if boundary == "paper" else end_rate),
+            )
+        )
         if solver == "fixed-point":
             result = fixed_point(data, a, b, q_start, q_end, self.tol, self.max_iter)
+            links = None
         else:
-            target = (
-                {"start": q_start, "end": q_end}
-                if boundary == "paper"
-                else {"start": start_rate, "end": end_rate}
-            )
-            start, end = (
-                EndCondition(boundary, side, self._coeffs, self._h, target[side])
-                for side in ("start", "end")
-            )
-            guess = np.concatenate([q_start[None], data, q_end[None]])
-            result = newton(guess, data, a, b, start, end, self.tol, self.max_iter)
+            result, links = _solve_newton(data, a, b, start, end, self.tol, self.max_iter)
         self.iterations = result.iterations
         self.residual_history = result.history
         self.converged = result.converged
-        self._set_controls(result.controls)
+        self._set_state(result.controls, links)
         # Max angle between s(T_i) (the fast evaluation path) and Q_i.
         curve = np.empty((t.size, 4))
         self._fast.evaluate(t, 0, curve)
         self.residual = float(np.max(_fastfit.relative_angles(curve, data)))
+        if not self.residual <= max(10.0 * self.tol, CURVE_TOL):
+            raise ConvergenceError(
+                f"the solved curve misses the data by {self.residual:.3g} rad at the data "
+                f"times (solver {solver!r}, boundary {boundary!r}); the equations were solved "
+                "but the evaluated curve does not interpolate: the data are too coarse for a "
+                "stable curve",
+                iterations=self.iterations,
+                residual=self.residual,
+                history=self.residual_history,
+            )
 
-    def _set_controls(self, controls: np.ndarray) -> None:
-        # Continuous signs (q_c . q_{c-1} >= 0) for readable control points.
+    def _set_state(self, controls: np.ndarray, links: np.ndarray | None) -> None:
+        # Controls q_{-1}..q_n and links w_0..w_n; links None: shortest arcs of the controls.
         q = np.array(controls, dtype=float)
-        q = _quat.continuous_signs(q)
         q /= np.sqrt(np.sum(q * q, axis=1))[:, None]
-        self._controls = q
-        links = _fastfit.link_vectors(q)
+        if links is None:
+            q = _quat.continuous_signs(q)
+            links = _fastfit.link_vectors(q)
+        links = np.array(links, dtype=float)
+        self._controls, self._links = q, links
         nseg = self._h.size
         # Read-only views: segment i uses q_{i-1} (array position i) and links i, i+1, i+2.
         self._seg_prev = q[:nseg]

@@ -3,7 +3,7 @@ import pytest
 from cases import smooth_path
 from scipy.spatial.transform import Rotation
 
-from quatspline import ConvergenceError, QuaternionBSpline
+from quatspline import ConvergenceError, QuaternionBSpline, angle_between
 
 
 @pytest.fixture(scope="module")
@@ -117,9 +117,10 @@ def test_not_converging_within_max_iter_raises(data):
         QuaternionBSpline(t, r, solver="newton", max_iter=1)
 
 
-def test_steps_near_pi_fail_loudly():
-    # 170 degrees between neighbours about a wandering axis: no valid curve is
-    # found, and neither solver may return one silently.
+def test_steps_near_pi_fixed_point_fails_loudly_newton_fits():
+    # 170 degrees between neighbours about a wandering axis: the paper's
+    # shortest-arc eq. (14) finds no curve and must say so; Newton with free
+    # links (beyond pi) fits it, verified by evaluating the curve.
     t = np.arange(8.0)
     steps = [np.array([np.sin(k), 0.3, np.cos(k)]) for k in range(7)]
     steps = [Rotation.from_rotvec(np.radians(170.0) * v / np.linalg.norm(v)) for v in steps]
@@ -127,10 +128,12 @@ def test_steps_near_pi_fail_loudly():
     for step in steps:
         rots.append(rots[-1] * step)
     r = Rotation.concatenate(rots)
-    for solver in ("fixed-point", "newton"):
-        with pytest.raises(ConvergenceError) as info:
-            QuaternionBSpline(t, r, solver=solver)
-        assert info.value.residual > 1e-3
+    with pytest.raises(ConvergenceError) as info:
+        QuaternionBSpline(t, r, solver="fixed-point")
+    assert info.value.residual > 1e-3
+    s = QuaternionBSpline(t, r, solver="newton")
+    assert np.max(angle_between(s(t), r)) <= 1e-12
+    assert np.max(np.linalg.norm(s._links, axis=1)) > np.pi  # needs links beyond pi
 
 
 def test_steps_near_pi_about_one_axis_are_fine():

@@ -151,8 +151,12 @@ def test_newton_history_matches_a_reference_newton_step():
     dx = solve_banded((band, band), ab[band:], -f)
     q1 = _quat.mul(q0, _quat.exp(dx.reshape(-1, 3)))
     f1 = _residual_vector(q1, data, a, b, start, end)
-    assert history[0] == pytest.approx(np.max(np.abs(f)), rel=1e-14)
-    assert history[1] == pytest.approx(np.max(np.abs(f1)), rel=1e-6)
+    # History: the largest equation residual (3-vector norm, rad; paper ends are angles).
+    def measure(v):
+        return np.max(np.linalg.norm(v.reshape(-1, 3), axis=1))
+
+    assert history[0] == pytest.approx(measure(f), rel=1e-14)
+    assert history[1] == pytest.approx(measure(f1), rel=1e-6)
 
 
 def test_sin_cos_from_one_tangent():
@@ -170,7 +174,7 @@ def test_fast_evaluation_matches_reference_kernel_on_odd_controls(kind):
     # link): the segment table and fast kernels against the reference kernel.
     t, r = smooth_path(30, seed=9, step=0.3)
     s = QuaternionBSpline(t, r, solver="newton")
-    s._set_controls(_controls(r.as_quat(), kind, 5))
+    s._set_state(_controls(r.as_quat(), kind, 5), None)
     tq = np.random.default_rng(1).uniform(t[0], t[-1], 3000)
     for order in (0, 1):
         ref = np.empty((tq.size, 4 if order == 0 else 3))

@@ -39,8 +39,9 @@ def test_newton_converges_quadratically_for_every_boundary(path, boundary, kw):
     assert s.residual <= 1e-13
     assert s.iterations <= 6
     hist = np.array(s.residual_history)
-    # Quadratic: while above rounding, each residual is below C * previous^2.
-    above = hist[:-1] > 1e-9
+    # Quadratic: while above rounding, each residual is below C * previous^2
+    # (a step that lands on the rounding floor, ~1e-15, says nothing).
+    above = (hist[:-1] > 1e-9) & (hist[1:] > 1e-13)
     ratios = hist[1:][above] / hist[:-1][above] ** 2
     assert np.all(ratios < 50.0), ratios
 
@@ -196,20 +197,28 @@ def test_clamped_boundary_matches_given_rates(path):
     np.testing.assert_allclose(s(t[-1], 1), w1, atol=1e-13)
 
 
-def test_unreachable_clamped_rates_raise_convergence_error(path):
+def test_large_clamped_rates_need_free_links(path):
     t, r = path
-    # Ten times the curve's own end rates would need a control step beyond pi.
+    # Ten times the curve's own end rates need a control step beyond pi: the
+    # shortest-arc Newton hands over to free links, which fit them.
+    w0, w1 = [0.3, -0.1, 0.2], [-0.2, 0.0, 0.4]
+    s = QuaternionBSpline(t, r, solver="newton", boundary="clamped", start_rate=w0, end_rate=w1)
+    assert s.residual <= 1e-12
+    np.testing.assert_allclose(s(t[0], 1), w0, atol=1e-12)
+    np.testing.assert_allclose(s(t[-1], 1), w1, atol=1e-12)
+    assert len(s.residual_history) == s.iterations + 1
+
+
+def test_step_limit_raises_convergence_error(path):
+    t, r = path
     with pytest.raises(ConvergenceError) as info:
         QuaternionBSpline(
-            t,
-            r,
-            solver="newton",
-            boundary="clamped",
-            start_rate=[0.3, -0.1, 0.2],
-            end_rate=[-0.2, 0.0, 0.4],
+            t, r, solver="newton", boundary="clamped", start_rate=[0.3, -0.1, 0.2],
+            end_rate=[-0.2, 0.0, 0.4], max_iter=2,
         )
-    assert info.value.iterations >= 1 and info.value.residual > 1e-3
+    assert info.value.iterations >= 1 and info.value.residual > 1e-12
     assert len(info.value.history) == info.value.iterations + 1
+    assert "no interpolating curve found" in str(info.value)
 
 
 def test_not_a_knot_has_continuous_jerk_at_second_and_penultimate_knots(path):

@@ -1,0 +1,352 @@
+r"""Free-link Newton: the interpolation problem with links that may exceed pi.
+
+The curve on segment ``i`` is ``q_{i-1} exp(B~_i w_i) exp(B~_{i+1} w_{i+1})
+exp(B~_{i+2} w_{i+2})``; the formula holds for any link vectors ``w_c`` in
+R^3, also beyond pi rad. The shortest-arc solvers of :mod:`quatspline.solvers`
+derive each link from its two control points, ``w_c = log(q_{c-1}^{-1} q_c)``
+with ``|w_c| <= pi``, and so cannot represent curves whose control polygon
+turns by more than pi between neighbours (random rotations, large knot
+ratios). Here the links are unknowns of their own (the *lifted* system):
+
+* unknowns: the control quaternions ``q_{-1} .. q_n`` (right perturbation
+  ``q_c <- q_c exp(x_c)``) and the links ``w_0 .. w_n`` (additive,
+  ``w_c <- w_c + dw_c``);
+* equations: consistency ``e_c = log(exp(-w_c) q_{c-1}^{-1} q_c) = 0``
+  (c = 0..n), interpolation ``r_i = log(Q_i^{-1} q_{i-1} exp(a_i w_i)
+  exp(b_i w_{i+1})) = 0`` (i = 0..n-1), one end condition at each end
+  (:class:`quatspline.boundary.EndCondition`, written in the links). Only the
+  residuals take the shortest arc.
+
+With ``M_c = exp(-w_c) q_{c-1}^{-1} q_c``, ``D_c = q_{c-1}^{-1} q_c``,
+``A = exp(a_i w_i)``, ``B = exp(b_i w_{i+1})`` the Jacobian blocks are, up to
+the common left factor ``J_r^{-1}`` of each block row (left out: it does not
+change the Newton step since ``J_r(r) r = r``)::
+
+    d e_c = -R(D_c)^T x_{c-1} + x_c - R(M_c)^T J_r(w_c) dw_c
+    d r_i = R(AB)^T x_{i-1} + R(B)^T a_i J_r(a_i w_i) dw_i + b_i J_r(b_i w_{i+1}) dw_{i+1}
+
+The system is block banded (sparse LU, O(n) per step). Globalisation:
+Armijo backtracking on ``|f|^2``; where plain Newton from the data guess
+stalls, path following in ``lambda``: the data steps are scaled by
+``lambda`` along their geodesics and the solution is continued from
+``lambda = 0`` (all data equal, links zero) to 1, warm-starting each
+corrector and halving ``lambda`` steps whose links jump by more than
+:data:`MAX_JUMP` rad (a different branch).
+
+Quaternions scalar-last, rotation vectors in rad.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.sparse import csc_matrix
+from scipy.sparse.linalg import splu
+
+from quatspline import _quat
+from quatspline.boundary import EndCondition
+
+__all__ = ["FreeLinkResult", "solve", "initial_state", "geodesic_scaled"]
+
+MAX_JUMP = 0.5  # rad: largest link change accepted between continuation steps
+_ARMIJO = 1e-4
+_MAX_HALVINGS = 40
+_COMPLEX_STEP = 1e-30
+
+
+@dataclass
+class FreeLinkResult:
+    """Controls (n + 2, 4), links (n + 1, 3) and diagnostics of a free-link solve."""
+
+    controls: np.ndarray
+    links: np.ndarray
+    iterations: int
+    history: list = field(default_factory=list)
+    converged: bool = False
+    reason: str = ""
+
+
+def _rot_t(q):
+    """``R(q)^T`` (..., 3, 3)."""
+    return np.swapaxes(_quat.as_matrix(q), -1, -2)
+
+
+def _jr(v):
+    return _quat.right_jacobian(v)
+
+
+def initial_state(data):
+    """Controls and links from the data's shortest-arc steps (what scipy assumes).
+
+    ``q_c = Q_c``, ``q_{-1}`` and ``q_n`` reflect the first and last steps
+    (paper eq. 17, 19), ``w_c`` are the data steps ``log(Q_{c-1}^{-1} Q_c)``.
+    """
+    steps = _quat.log(_quat.mul(_quat.conj(data[:-1]), data[1:]))
+    links = np.concatenate([steps[:1], steps, steps[-1:]])
+    q_start = _quat.mul(data[0], _quat.exp(steps[0], -1.0))
+    q_end = _quat.mul(data[-1], _quat.exp(steps[-1]))
+    controls = np.concatenate([q_start[None], data, q_end[None]])
+    return controls, links
+
+
+def geodesic_scaled(data, lam):
+    """Data with every shortest-arc step scaled by ``lam`` along its geodesic."""
+    steps = _quat.log(_quat.mul(_quat.conj(data[:-1]), data[1:]))
+    out = np.empty_like(data)
+    out[0] = data[0]
+    factors = _quat.exp(steps, lam)
+    for i in range(1, data.shape[0]):  # a cumulative product over the data points
+        out[i] = _quat.mul(out[i - 1], factors[i - 1])
+    return out
+
+
+class _System:
+    """Residuals and Jacobian of the lifted system for fixed data and end conditions."""
+
+    def __init__(self, data, a, b, start: EndCondition, end: EndCondition):
+        self.data, self.a, self.b = data, a, b
+        self.start, self.end = start, end
+        n = data.shape[0]
+        self.n = n
+        self.size = 6 * n + 9
+        self._structure()
+
+    # Column of x_c (c = -1..n) and of dw_c (c = 0..n); rows: start 0..2,
+    # e_c at 3 + 6c, r_i at 6 + 6i, end at 6n + 6.
+    @staticmethod
+    def col_x(c):
+        return 6 + 6 * np.asarray(c)
+
+    @staticmethod
+    def col_w(c):
+        return 3 + 6 * np.asarray(c)
+
+    def _structure(self):
+        n = self.n
+        c = np.arange(n + 1)
+        i = np.arange(n)
+        # (row block starts, col block starts) for each family of blocks
+        fam = [
+            (3 + 6 * c, self.col_x(c - 1)),  # e_c / x_{c-1}
+            (3 + 6 * c, self.col_x(c)),  # e_c / x_c
+            (3 + 6 * c, self.col_w(c)),  # e_c / w_c
+            (6 + 6 * i, self.col_x(i - 1)),  # r_i / x_{i-1}
+            (6 + 6 * i, self.col_w(i)),  # r_i / w_i
+            (6 + 6 * i, self.col_w(i + 1)),  # r_i / w_{i+1}
+        ]
+        k = np.arange(3)
+        rows, cols = [], []
+        for r0, c0 in fam:
+            rows.append((r0[:, None, None] + k[None, :, None] + 0 * k[None, None, :]).ravel())
+            cols.append((c0[:, None, None] + 0 * k[None, :, None] + k[None, None, :]).ravel())
+        self._end_cols = [self._end_columns(self.start), self._end_columns(self.end)]
+        for r0, cols_end in zip((0, 6 * n + 6), self._end_cols, strict=True):
+            rr = r0 + k[:, None] + 0 * cols_end[None, :]
+            rows.append(rr.ravel())
+            cols.append(np.broadcast_to(cols_end[None, :], rr.shape).ravel())
+        self._rows = np.concatenate(rows)
+        self._cols = np.concatenate(cols)
+
+    def _end_columns(self, cond: EndCondition):
+        k = np.arange(3)
+        n = self.n
+        if cond.kind == "paper":
+            c = -1 if cond.side == "start" else n
+            return self.col_x(c) + k
+        width = cond.link_width
+        links = np.arange(width) if cond.side == "start" else np.arange(n + 1 - width, n + 1)
+        return (self.col_w(links)[:, None] + k[None, :]).ravel()
+
+    def _end_window(self, cond, q, w):
+        if cond.kind == "paper":
+            return q[0] if cond.side == "start" else q[-1]
+        width = cond.link_width
+        return w[:width] if cond.side == "start" else w[-width:]
+
+    def residuals(self, data, q, w):
+        """Parts (start (3,), e (n+1, 3), r (n, 3), end (3,)) of the residual."""
+        m = _quat.mul(_quat.exp(w, -1.0), _quat.mul(_quat.conj(q[:-1]), q[1:]))
+        e = _quat.log(m)
+        p = _quat.mul(
+            _quat.mul(q[:-2], _quat.exp(w[:-1], self.a)), _quat.exp(w[1:], self.b)
+        )
+        r = _quat.log(_quat.mul(_quat.conj(data), p))
+        rs = self._end_residual(self.start, q, w)
+        re = self._end_residual(self.end, q, w)
+        return rs, e, r, re
+
+    def _end_residual(self, cond, q, w):
+        window = self._end_window(cond, q, w)
+        if cond.kind == "paper":
+            return cond.residual(window[None, None])[0]
+        return cond.residual_links(window)
+
+    def vector(self, parts):
+        rs, e, r, re = parts
+        f = np.empty(self.size)
+        f[:3] = rs
+        # e_c at 3 + 6c, r_c at 6 + 6c (c < n); the last e_n sits at 6n + 3
+        f[3 : 6 * self.n + 3].reshape(self.n, 6)[:, :3] = e[:-1]
+        f[3 : 6 * self.n + 3].reshape(self.n, 6)[:, 3:] = r
+        f[6 * self.n + 3 : 6 * self.n + 6] = e[-1]
+        f[-3:] = re
+        return f
+
+    def measure(self, q, w, parts):
+        """Max over the equations: angles (rad) and scale-free end residuals."""
+        rs, e, r, re = parts
+        ang = max(_max_norm(e), _max_norm(r))
+        return max(
+            ang,
+            self._end_measure(self.start, q, w, rs),
+            self._end_measure(self.end, q, w, re),
+        ), _max_norm(r)
+
+    def _end_measure(self, cond, q, w, res):
+        scale = 1.0
+        if cond.kind != "paper":
+            scale = max(1.0, cond.scale_links(self._end_window(cond, q, w)))
+        return float(np.sqrt(np.sum(res * res))) / scale
+
+    def jacobian(self, data, q, w):
+        a, b = self.a, self.b
+        d = _quat.mul(_quat.conj(q[:-1]), q[1:])
+        m = _quat.mul(_quat.exp(w, -1.0), d)
+        ea = _quat.exp(w[:-1], a)
+        eb = _quat.exp(w[1:], b)
+        vals = [
+            -_rot_t(d),
+            np.broadcast_to(np.eye(3), (self.n + 1, 3, 3)),
+            -(_rot_t(m) @ _jr(w)),
+            _rot_t(_quat.mul(ea, eb)),
+            _rot_t(eb) @ (a[:, None, None] * _jr(w[:-1] * a[:, None])),
+            b[:, None, None] * _jr(w[1:] * b[:, None]),
+        ]
+        flat = [v.reshape(-1) for v in vals]
+        # e_{-1} has no x_{-2}: block family 0 at c = 0 refers to x_{-1} (col 0): valid.
+        for cond in (self.start, self.end):
+            flat.append(self._end_jacobian(cond, q, w).reshape(-1))
+        jac = csc_matrix((np.concatenate(flat), (self._rows, self._cols)), shape=(self.size,) * 2)
+        return jac
+
+    def _end_jacobian(self, cond, q, w):
+        """(3, cols) block of an end condition."""
+        if cond.kind == "paper":
+            return np.eye(3)  # J_r^-1(res) row factor left out, as for the other rows
+        window = self._end_window(cond, q, w)
+        width = window.shape[0]
+        pert = np.zeros((width * 3, width, 3), dtype=complex)
+        idx = np.arange(width * 3)
+        pert[idx, idx // 3, idx % 3] = 1j * _COMPLEX_STEP
+        res = cond.residual_links(window[None] + pert)  # (width * 3, 3)
+        return (np.imag(res) / _COMPLEX_STEP).T
+
+    def step(self, q, w, dz, alpha):
+        x = np.concatenate([dz[:3][None], dz[3:].reshape(-1, 6)[:, 3:]])
+        dw = dz[3:].reshape(-1, 6)[:, :3]
+        q_new = _quat.mul(q, _quat.exp(x, alpha))
+        return q_new, w + alpha * dw
+
+
+def _max_norm(v):
+    return float(np.sqrt(np.max(np.sum(v * v, axis=-1)))) if v.size else 0.0
+
+
+def _newton(system, data, q, w, tol, max_iter, history):
+    """Damped Newton from (q, w); returns (q, w, converged, reason)."""
+    parts = system.residuals(data, q, w)
+    f = system.vector(parts)
+    meas, _ = system.measure(q, w, parts)
+    history.append(meas)
+    for _ in range(max_iter):
+        if meas <= tol:
+            return q, w, True, ""
+        if not np.all(np.isfinite(f)):
+            return q, w, False, "the residual is not finite"
+        try:
+            dz = splu(system.jacobian(data, q, w)).solve(-f)
+        except RuntimeError as err:  # scipy: "Factor is exactly singular"
+            return q, w, False, f"singular Jacobian ({err})"
+        if not np.all(np.isfinite(dz)):
+            return q, w, False, "the Newton step is not finite (ill-conditioned Jacobian)"
+        f2 = float(f @ f)
+        alpha = 1.0
+        for _ in range(_MAX_HALVINGS):
+            qt, wt = system.step(q, w, dz, alpha)
+            pt = system.residuals(data, qt, wt)
+            ft = system.vector(pt)
+            if np.all(np.isfinite(ft)) and float(ft @ ft) <= (1.0 - 2.0 * _ARMIJO * alpha) * f2:
+                break
+            alpha *= 0.5
+        else:
+            return q, w, False, "no step along the Newton direction decreases the residual"
+        q, w, parts, f = qt, wt, pt, ft
+        q = q / np.sqrt(np.sum(q * q, axis=1))[:, None]
+        meas, _ = system.measure(q, w, parts)
+        history.append(meas)
+    return q, w, meas <= tol, "" if meas <= tol else f"step limit {max_iter} reached"
+
+
+def solve(data, a, b, start, end, tol, max_iter, guess=None):
+    """Free-link Newton, then path following in lambda where it stalls.
+
+    Returns a :class:`FreeLinkResult`; ``converged`` False with a ``reason``
+    if neither reaches ``tol``. ``iterations`` counts Newton steps over all
+    stages; the history holds the max residual measure after each.
+    """
+    history: list = []
+    system = _System(data, a, b, start, end)
+    q0, w0 = initial_state(data) if guess is None else guess
+    q, w, ok, reason = _newton(system, data, q0, w0, tol, max_iter, history)
+    if ok:
+        return FreeLinkResult(q, w, len(history) - 1, history, True)
+    first_reason = reason
+    q, w, ok, reason = _continuation(system, data, tol, max_iter, history)
+    steps = len(history) - 1
+    if ok:
+        return FreeLinkResult(q, w, steps, history, True)
+    return FreeLinkResult(
+        q, w, steps, history, False, f"Newton from the data steps: {first_reason}; "
+        f"path following: {reason}"
+    )
+
+
+def _continuation(system, data, tol, max_iter, history):
+    lam, dlam = 0.0, 0.25
+    base = geodesic_scaled(data, 0.0)
+    q, w = initial_state(base)
+    corrector_budget = 40 * max_iter
+    used = 0
+    while lam < 1.0:
+        if used > corrector_budget:
+            return q, w, False, f"more than {corrector_budget} corrector steps"
+        new = min(1.0, lam + dlam)
+        target = geodesic_scaled(data, new)
+        # Predictor: links scaled with lambda, controls rebuilt from q_{-1}.
+        scale = new / lam if lam > 0 else 1.0
+        if lam == 0.0:
+            qp, wp = initial_state(target)
+        else:
+            wp = w * scale
+            qp = np.empty_like(q)
+            qp[0] = q[0]
+            qp[1:] = q[1:]
+        sub: list = []
+        final = new == 1.0
+        qn, wn, ok, _ = _newton(
+            system, target, qp, wp, tol if final else max(tol, 1e-10), max_iter, sub
+        )
+        used += len(sub)
+        jump = float(np.max(np.abs(wn - wp))) if ok else np.inf
+        if ok and jump <= MAX_JUMP:
+            history.extend(sub[1:])
+            q, w, lam = qn, wn, new
+            dlam = min(0.5, 1.5 * dlam)
+            if final:
+                return q, w, True, ""
+        else:
+            dlam *= 0.5
+            if dlam < 1e-4:
+                return q, w, False, f"lambda step below 1e-4 at lambda={lam:.4g}"
+    return q, w, True, ""
