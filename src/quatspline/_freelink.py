@@ -288,34 +288,40 @@ def _newton(system, data, q, w, tol, max_iter, history):
     return q, w, meas <= tol, "" if meas <= tol else f"step limit {max_iter} reached"
 
 
-def solve(data, a, b, start, end, tol, max_iter, guess=None):
+def solve(data, a, b, ends, tol, max_iter):
     """Free-link Newton, then path following in lambda where it stalls.
 
+    ``ends(lam)`` returns the (start, end) :class:`EndCondition` pair for the
+    data scaled by ``lam`` (:func:`geodesic_scaled`; targets such as the
+    paper's reflected end controls or clamped rates follow ``lam``).
     Returns a :class:`FreeLinkResult`; ``converged`` False with a ``reason``
     if neither reaches ``tol``. ``iterations`` counts Newton steps over all
     stages; the history holds the max residual measure after each.
     """
     history: list = []
-    system = _System(data, a, b, start, end)
-    q0, w0 = initial_state(data) if guess is None else guess
+    system = _System(data, a, b, *ends(1.0))
+    q0, w0 = initial_state(data)
     q, w, ok, reason = _newton(system, data, q0, w0, tol, max_iter, history)
     if ok:
         return FreeLinkResult(q, w, len(history) - 1, history, True)
     first_reason = reason
-    q, w, ok, reason = _continuation(system, data, tol, max_iter, history)
+    q, w, ok, reason = _continuation(data, a, b, ends, tol, max_iter, history)
     steps = len(history) - 1
     if ok:
         return FreeLinkResult(q, w, steps, history, True)
     return FreeLinkResult(
-        q, w, steps, history, False, f"Newton from the data steps: {first_reason}; "
-        f"path following: {reason}"
+        q,
+        w,
+        steps,
+        history,
+        False,
+        f"Newton from the data steps: {first_reason}; path following: {reason}",
     )
 
 
-def _continuation(system, data, tol, max_iter, history):
+def _continuation(data, a, b, ends, tol, max_iter, history):
     lam, dlam = 0.0, 0.25
-    base = geodesic_scaled(data, 0.0)
-    q, w = initial_state(base)
+    q = w = None
     corrector_budget = 40 * max_iter
     used = 0
     while lam < 1.0:
@@ -323,15 +329,12 @@ def _continuation(system, data, tol, max_iter, history):
             return q, w, False, f"more than {corrector_budget} corrector steps"
         new = min(1.0, lam + dlam)
         target = geodesic_scaled(data, new)
-        # Predictor: links scaled with lambda, controls rebuilt from q_{-1}.
-        scale = new / lam if lam > 0 else 1.0
+        system = _System(target, a, b, *ends(new))
         if lam == 0.0:
             qp, wp = initial_state(target)
         else:
-            wp = w * scale
-            qp = np.empty_like(q)
-            qp[0] = q[0]
-            qp[1:] = q[1:]
+            # Predictor: links scaled with lambda, the controls kept.
+            qp, wp = q, w * (new / lam)
         sub: list = []
         final = new == 1.0
         qn, wn, ok, _ = _newton(
@@ -343,8 +346,6 @@ def _continuation(system, data, tol, max_iter, history):
             history.extend(sub[1:])
             q, w, lam = qn, wn, new
             dlam = min(0.5, 1.5 * dlam)
-            if final:
-                return q, w, True, ""
         else:
             dlam *= 0.5
             if dlam < 1e-4:

@@ -53,7 +53,24 @@ def _solve_newton(data, a, b, start, end, tol, max_iter):
             return newton(guess, data, a, b, start, end, tol, max_iter), None
         except ConvergenceError as err:
             first = err
-    fl = _freelink.solve(data, a, b, start, end, tol, max_iter)
+
+    def ends(lam):
+        # End conditions of the data scaled by lam along their geodesics.
+        if lam == 1.0:
+            return start, end
+        if start.kind == "paper":
+            q0, _ = _freelink.initial_state(_freelink.geodesic_scaled(data, lam))
+            targets = (q0[0], q0[-1])
+        elif start.kind == "clamped":
+            targets = (lam * start.target, lam * end.target)
+        else:
+            return start, end
+        return tuple(
+            EndCondition(c.kind, c.side, c.coeffs, c.h, tgt)
+            for c, tgt in zip((start, end), targets, strict=True)
+        )
+
+    fl = _freelink.solve(data, a, b, ends, tol, max_iter)
     # One history: the first stage's from its initial guess, then each further step.
     history = list(first.history) + list(fl.history[1:])
     iterations = (first.iterations or 0) + fl.iterations
