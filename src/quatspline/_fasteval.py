@@ -19,9 +19,11 @@ Quaternions are scalar-last. Body frame: :math:`\dot R = R[\omega]_\times`.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-__all__ = ["SegmentTable"]
+__all__ = ["SegmentTable", "evaluate_point", "point_rows"]
 
 _BLOCK = 4096  # measured best on a 2-core x86_64 box (cache-resident temporaries)
 _MAX_BINS = 1 << 20
@@ -112,8 +114,9 @@ class SegmentTable:
         self._bin_knot[kb] = times[1:-1]
 
     def _bin_of(self, t, scale, nbins):
-        b = ((t - self._times[0]) * scale).astype(np.intp)
-        return np.clip(b, 0, nbins - 1, out=b)
+        # Clip as floats first: far extrapolation must not overflow the integer cast.
+        x = np.clip((t - self._times[0]) * scale, 0.0, nbins - 1.0)
+        return x.astype(np.intp)
 
     def segments(self, t):
         """Segment index of each query time.
@@ -202,8 +205,8 @@ def _body_rate(g, phi, dphi, out):
     n1x, n1y, n1z, n2x, n2y, n2z, n3x, n3y, n3z = (g[:, k] for k in range(18, 27))
     d12, m12x, m12y, m12z = (g[:, k] for k in range(27, 31))
     k1, k2, k3 = 2.0 * dphi[0], 2.0 * dphi[1], 2.0 * dphi[2]
-    s2, c2 = _sin_cos(phi[1])
-    s3, c3 = _sin_cos(phi[2])
+    s2, c2 = _sin_cos_any(phi[1])
+    s3, c3 = _sin_cos_any(phi[2])
     # A2^T (k1 n1) by Rodrigues (angle -2 phi_2 about n2; n2 . n1 = d12,
     # n2 x n1 = -m12): k1 ((1 - 2 s^2) n1 + 2 s c m12 + 2 s^2 d12 n2), plus d2.
     e = 2.0 * k1 * s2
@@ -224,6 +227,17 @@ def _body_rate(g, phi, dphi, out):
     out[:, 2] = wz + k3 * n3z
 
 
+def _sin_cos_any(y):
+    """``sin y``, ``cos y``: :func:`_sin_cos` where ``|y| <= pi / 2`` holds throughout.
+
+    Half-angles beyond pi / 2 occur with links longer than pi (free links) and
+    in extrapolation; there numpy's sin and cos are used.
+    """
+    if y.size and float(np.max(np.abs(y))) <= 0.5 * np.pi:
+        return _sin_cos(y)
+    return np.sin(y), np.cos(y)
+
+
 def _sin_cos(y):
     """``sin y`` and ``cos y`` for ``|y| <= pi / 2`` from one tangent of ``y / 2``.
 
@@ -238,3 +252,61 @@ def _sin_cos(y):
     np.subtract(1.0, t2, out=t2)
     t2 *= inv
     return t, t2
+
+
+def point_rows(table):
+    """The segment table as a list of row lists (Python floats), for :func:`evaluate_point`."""
+    return table._table.tolist()
+
+
+def evaluate_point(g, t, order):
+    """One query on Python floats: quaternion (order 0) or body rate (order 1) as a list.
+
+    ``g`` is the segment's table row (:func:`point_rows`); the same formulas
+    as :func:`_rotation` and :func:`_body_rate` with ``math`` functions
+    (about ten times faster than numpy calls for a single point).
+    """
+    u = (t - g[0]) * g[1]
+    p1 = g[2] + u * (g[3] + u * (g[4] + u * g[5]))
+    p2 = g[6] + u * (g[7] + u * (g[8] + u * g[9]))
+    p3 = g[10] + u * (g[11] + u * (g[12] + u * g[13]))
+    n1x, n1y, n1z, n2x, n2y, n2z, n3x, n3y, n3z, d12, m12x, m12y, m12z = g[18:31]
+    s2, c2 = math.sin(p2), math.cos(p2)
+    s3, c3 = math.sin(p3), math.cos(p3)
+    if order == 0:
+        s1, c1 = math.sin(p1), math.cos(p1)
+        ss, cs, sc = s1 * s2, c1 * s2, s1 * c2
+        w = c1 * c2 - ss * d12
+        vx = sc * n1x + cs * n2x + ss * m12x
+        vy = sc * n1y + cs * n2y + ss * m12y
+        vz = sc * n1z + cs * n2z + ss * m12z
+        w, vx, vy, vz = (
+            w * c3 - s3 * (vx * n3x + vy * n3y + vz * n3z),
+            c3 * vx + s3 * (w * n3x + vy * n3z - vz * n3y),
+            c3 * vy + s3 * (w * n3y + vz * n3x - vx * n3z),
+            c3 * vz + s3 * (w * n3z + vx * n3y - vy * n3x),
+        )
+        px, py, pz, pw = g[14:18]
+        return [
+            pw * vx + px * w + py * vz - pz * vy,
+            pw * vy - px * vz + py * w + pz * vx,
+            pw * vz + px * vy - py * vx + pz * w,
+            pw * w - px * vx - py * vy - pz * vz,
+        ]
+    inv_h = g[1]
+    k1 = 2.0 * (g[3] + u * (2.0 * g[4] + u * (3.0 * g[5]))) * inv_h
+    k2 = 2.0 * (g[7] + u * (2.0 * g[8] + u * (3.0 * g[9]))) * inv_h
+    k3 = 2.0 * (g[11] + u * (2.0 * g[12] + u * (3.0 * g[13]))) * inv_h
+    e = 2.0 * k1 * s2
+    p, q = e * c2, e * s2
+    a, b = k1 - q, q * d12 + k2
+    vx = a * n1x + p * m12x + b * n2x
+    vy = a * n1y + p * m12y + b * n2y
+    vz = a * n1z + p * m12z + b * n2z
+    k = -2.0 * s3
+    tx, ty, tz = k * (n3y * vz - n3z * vy), k * (n3z * vx - n3x * vz), k * (n3x * vy - n3y * vx)
+    return [
+        vx + c3 * tx - s3 * (n3y * tz - n3z * ty) + k3 * n3x,
+        vy + c3 * ty - s3 * (n3z * tx - n3x * tz) + k3 * n3y,
+        vz + c3 * tz - s3 * (n3x * ty - n3y * tx) + k3 * n3z,
+    ]

@@ -10,11 +10,15 @@ on a non-uniform knot vector, with control points solved so that
 
 from __future__ import annotations
 
+import bisect
+import functools
+import math
+
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.transform import Rotation
 
-from quatspline import _fastfit, _freelink, _kernel, _quat, _validate
+from quatspline import _fasteval, _fastfit, _freelink, _kernel, _quat, _validate
 from quatspline._fasteval import SegmentTable
 from quatspline.basis import (
     KNOT_EXTENSIONS,
@@ -32,6 +36,10 @@ SOLVERS = ("fixed-point", "newton")
 _DEFAULT_MAX_ITER = {"fixed-point": 1000, "newton": 50}
 _FRAMES = ("body", "space")
 _CHUNK = 4096  # query points per block of the reference kernel
+_SMALL_BATCH = 8  # up to this many query times: the Python-float path, point by point
+_TOO_FAR = (
+    "query time too far beyond the data range: the extrapolated end polynomials overflow"
+)
 #: Max angle (rad) between an accepted curve and its data (or 10 tol if larger).
 CURVE_TOL = 1e-12
 # Data steps (rad) above which the shortest-arc Newton is not tried: its links
@@ -182,20 +190,24 @@ class QuaternionBSpline:
         times,
         rotations,
         boundary: str = "paper",
-        solver: str = "fixed-point",
+        solver: str = "newton",
         start_rate=None,
         end_rate=None,
         tol: float = 1e-14,
         max_iter: int | None = None,
         extrapolate: bool = False,
         knot_extension: str = "repeat",
+        scalar_first: bool = False,
     ):
         _validate.choice(boundary, BOUNDARIES, "boundary")
         _validate.choice(solver, SOLVERS, "solver")
         _validate.choice(knot_extension, KNOT_EXTENSIONS, "knot_extension")
         min_points = 4 if boundary == "not-a-knot" or knot_extension == "mirror" else 2
         t = _validate.times_array(times, min_points)
-        data = _validate.quaternions(rotations, t.size)
+        data = _validate.quaternions(
+            rotations, t.size, _validate.flag(scalar_first, "scalar_first")
+        )
+        extrapolate = _validate.flag(extrapolate, "extrapolate")
         if solver == "fixed-point" and boundary != "paper":
             raise ValueError(
                 f"solver='fixed-point' (the paper's eq. 14) supports only boundary='paper', "
@@ -214,9 +226,15 @@ class QuaternionBSpline:
         self.max_iter = _validate.positive_int(
             _DEFAULT_MAX_ITER[solver] if max_iter is None else max_iter, "max_iter"
         )
-        self.boundary, self.solver, self.extrapolate = boundary, solver, bool(extrapolate)
-        self.times = t
+        self.boundary, self.solver, self.extrapolate = boundary, solver, extrapolate
+        self.knot_extension = knot_extension
+        self.start_rate, self.end_rate = start_rate, end_rate
+        t.setflags(write=False)
+        data.setflags(write=False)
+        self.times, self._data = t, data
+        self.metadata: dict = {}
         self.knots = extend_knots(t, knot_extension)
+        self.knots.setflags(write=False)
         self._coeffs = cumulative_basis(self.knots)
         self._h = np.diff(t)
         a, b = interpolation_weights(self._coeffs)
@@ -272,6 +290,7 @@ class QuaternionBSpline:
         self._seg_links = sliding_window_view(links, 3, axis=0).transpose(0, 2, 1)
         self._seg_theta2 = sliding_window_view(_quat.dot3(links, links), 3)
         self._fast = SegmentTable.from_controls(self.times, self._coeffs, q, links)
+        self.__dict__.pop("_rows", None)  # the point-query rows follow the table
 
     @property
     def control_points(self) -> Rotation:
@@ -301,21 +320,58 @@ class QuaternionBSpline:
             A Rotation (single for scalar ``t``) for ``order=0``, else an
             array of shape (N, 3) or (3,).
         """
-        if isinstance(order, bool) or order not in (0, 1, 2, 3):
-            raise ValueError(f"order must be 0, 1, 2 or 3, got {order!r}")
-        _validate.choice(frame, _FRAMES, "frame")
+        order = _validate.order(order)
+        if frame != "body":
+            _validate.choice(frame, _FRAMES, "frame")
+        fast = order == 0 or (order == 1 and frame == "body")
+        if fast and (type(t) is float or type(t) is int):
+            return self._point(float(t), order)
         tq = _validate.query_times(t, self.times[0], self.times[-1], self.extrapolate)
+        if fast and tq.ndim == 0:
+            return self._point(float(tq), order)
         scalar = tq.ndim == 0
         tq = np.atleast_1d(tq)
-        out = np.empty((tq.size, 4 if order == 0 else 3))
-        if order == 0 or (order == 1 and frame == "body"):
-            self._fast.evaluate(tq, order, out)
+        if fast and tq.size <= _SMALL_BATCH:
+            rows = [self._point_values(x, order) for x in tq.tolist()]
+            out = np.array(rows, dtype=float).reshape(tq.size, 4 if order == 0 else 3)
         else:
-            self._evaluate_generic(tq, order, frame, out)
+            out = np.empty((tq.size, 4 if order == 0 else 3))
+            if fast:
+                self._fast.evaluate(tq, order, out)
+            else:
+                self._evaluate_generic(tq, order, frame, out)
+            if self.extrapolate and not np.all(np.isfinite(out)):
+                raise ValueError(_TOO_FAR)
         if order == 0:
             rot = Rotation.from_quat(out)
             return rot[0] if scalar else rot
         return out[0] if scalar else out
+
+    def _point_values(self, x: float, order: int) -> list:
+        """Quaternion or body rate at one time (Python floats; checks the range)."""
+        times = self._times_list
+        if not times[0] <= x <= times[-1]:
+            if not self.extrapolate or not math.isfinite(x):
+                _validate.query_times(x, self.times[0], self.times[-1], self.extrapolate)
+        seg = min(max(bisect.bisect_right(times, x) - 1, 0), len(times) - 2)
+        out = _fasteval.evaluate_point(self._rows[seg], x, order)
+        if not all(map(math.isfinite, out)):
+            raise ValueError(_TOO_FAR)
+        return out
+
+    def _point(self, x: float, order: int):
+        out = self._point_values(x, order)
+        if order == 0:
+            return Rotation.from_quat(out)
+        return np.array(out)
+
+    @functools.cached_property
+    def _rows(self) -> list:
+        return _fasteval.point_rows(self._fast)
+
+    @functools.cached_property
+    def _times_list(self) -> list:
+        return self.times.tolist()
 
     def _evaluate_generic(self, tq, order, frame, out, seg=None):
         # Reference kernel (all orders, both frames), block by block. ``seg``

@@ -71,7 +71,9 @@ def test_names_and_combinations(data):
         QuaternionBSpline(t, r, solver="lbfgs")
     for bc in ("natural", "clamped", "not-a-knot"):
         with pytest.raises(ValueError, match=f"supports only boundary='paper', not '{bc}'"):
-            QuaternionBSpline(t, r, boundary=bc, start_rate=[0, 0, 0], end_rate=[0, 0, 0])
+            QuaternionBSpline(
+                t, r, boundary=bc, solver="fixed-point", start_rate=[0, 0, 0], end_rate=[0, 0, 0]
+            )
     with pytest.raises(ValueError, match="needs both start_rate and end_rate"):
         QuaternionBSpline(t, r, boundary="clamped", solver="newton", start_rate=[0, 0, 0])
     with pytest.raises(ValueError, match="apply only to boundary='clamped'"):
@@ -110,7 +112,7 @@ def test_query_outside_range_and_bad_order(data):
 def test_not_converging_within_max_iter_raises(data):
     t, r = data
     with pytest.raises(ConvergenceError, match="did not reach tol=1e-14 rad in 3 sweeps") as info:
-        QuaternionBSpline(t, r, max_iter=3)
+        QuaternionBSpline(t, r, solver="fixed-point", max_iter=3)
     assert info.value.iterations == 3 and info.value.residual > 1e-14
     assert len(info.value.history) == 4
     with pytest.raises(ConvergenceError, match="Newton did not reach"):

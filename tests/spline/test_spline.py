@@ -24,7 +24,7 @@ def path():
 
 def test_fixed_point_interpolates(path):
     t, r = path
-    s = QuaternionBSpline(t, r)
+    s = QuaternionBSpline(t, r, solver="fixed-point")
     assert s.solver == "fixed-point" and s.boundary == "paper"
     assert s.residual <= 1e-13
     assert len(s.control_points) == t.size + 2
@@ -78,7 +78,7 @@ def test_uniform_times_reduce_to_paper_eq15():
     t, r = smooth_path(12, seed=4, ratio=1.0)
     t = np.arange(12.0)  # uniform knots
     ref = _paper_eq15_uniform(r.as_quat(), sweeps=200)
-    s = QuaternionBSpline(t, r)
+    s = QuaternionBSpline(t, r, solver="fixed-point")
     assert np.max(angle_between(s.control_points, ref)) < 1e-13
     # And the uniform eq. (12) holds at every data point with 5/6 and 1/6.
     q = s.control_points
@@ -298,7 +298,7 @@ def test_property_interpolation_on_random_nonuniform_knots(n, seed, step, ratio)
     t, r = smooth_path(n, seed=seed, step=step, ratio=ratio)
     newton = QuaternionBSpline(t, r, solver="newton")
     assert newton.residual <= 1e-13
-    fixed = QuaternionBSpline(t, r)
+    fixed = QuaternionBSpline(t, r, solver="fixed-point")
     assert fixed.residual <= 1e-13
     tq = np.linspace(t[0], t[-1], 97)
     assert np.max(angle_between(newton(tq), fixed(tq))) < 1e-12
