@@ -18,7 +18,7 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.transform import Rotation
 
-from quatspline import _fasteval, _fastfit, _freelink, _kernel, _quat, _validate
+from quatspline import _fasteval, _fastfit, _freelink, _kernel, _quat, _rotation, _validate
 from quatspline._fasteval import SegmentTable
 from quatspline.basis import (
     KNOT_EXTENSIONS,
@@ -324,27 +324,29 @@ class QuaternionBSpline:
         if frame != "body":
             _validate.choice(frame, _FRAMES, "frame")
         fast = order == 0 or (order == 1 and frame == "body")
-        if fast and (type(t) is float or type(t) is int):
-            return self._point(float(t), order)
+        if fast:
+            # One or a few query times: Python floats, point by point.
+            if type(t) is float or type(t) is int:
+                return self._point(float(t), order)
+            arr = np.asarray(t)
+            if arr.dtype.kind in "fiu":
+                if arr.ndim == 0:
+                    return self._point(float(arr), order)
+                if arr.ndim == 1 and 0 < arr.size <= _SMALL_BATCH:
+                    out = np.array([self._point_values(x, order) for x in arr.tolist()])
+                    return _rotation.from_unit_quat(out) if order == 0 else out
         tq = _validate.query_times(t, self.times[0], self.times[-1], self.extrapolate)
-        if fast and tq.ndim == 0:
-            return self._point(float(tq), order)
         scalar = tq.ndim == 0
         tq = np.atleast_1d(tq)
-        if fast and tq.size <= _SMALL_BATCH:
-            rows = [self._point_values(x, order) for x in tq.tolist()]
-            out = np.array(rows, dtype=float).reshape(tq.size, 4 if order == 0 else 3)
+        out = np.empty((tq.size, 4 if order == 0 else 3))
+        if fast:
+            self._fast.evaluate(tq, order, out)
         else:
-            out = np.empty((tq.size, 4 if order == 0 else 3))
-            if fast:
-                self._fast.evaluate(tq, order, out)
-            else:
-                self._evaluate_generic(tq, order, frame, out)
-            if self.extrapolate and not np.all(np.isfinite(out)):
-                raise ValueError(_TOO_FAR)
+            self._evaluate_generic(tq, order, frame, out)
+        if self.extrapolate and not np.all(np.isfinite(out)):
+            raise ValueError(_TOO_FAR)
         if order == 0:
-            rot = Rotation.from_quat(out)
-            return rot[0] if scalar else rot
+            return _rotation.from_unit_quat(out[0] if scalar else out)
         return out[0] if scalar else out
 
     def _point_values(self, x: float, order: int) -> list:
@@ -362,7 +364,7 @@ class QuaternionBSpline:
     def _point(self, x: float, order: int):
         out = self._point_values(x, order)
         if order == 0:
-            return Rotation.from_quat(out)
+            return _rotation.from_unit_quat(out)
         return np.array(out)
 
     @functools.cached_property
