@@ -18,7 +18,16 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.transform import Rotation
 
-from quatspline import _fasteval, _fastfit, _freelink, _kernel, _quat, _rotation, _validate
+from quatspline import (
+    _fasteval,
+    _fastfit,
+    _freelink,
+    _kernel,
+    _quat,
+    _rotation,
+    _validate,
+    spline_file,
+)
 from quatspline._fasteval import SegmentTable
 from quatspline.basis import (
     KNOT_EXTENSIONS,
@@ -275,10 +284,12 @@ class QuaternionBSpline:
                 history=self.residual_history,
             )
 
-    def _set_state(self, controls: np.ndarray, links: np.ndarray | None) -> None:
-        # Controls q_{-1}..q_n and links w_0..w_n; links None: shortest arcs of the controls.
+    def _set_state(self, controls: np.ndarray, links: np.ndarray | None, exact=False) -> None:
+        # Controls q_{-1}..q_n and links w_0..w_n; links None: shortest arcs of the
+        # controls. ``exact``: take both as given (a loaded file), no normalising.
         q = np.array(controls, dtype=float)
-        q /= np.sqrt(np.sum(q * q, axis=1))[:, None]
+        if not exact:
+            q /= np.sqrt(np.sum(q * q, axis=1))[:, None]
         if links is None:
             q = _quat.continuous_signs(q)
             links = _fastfit.link_vectors(q)
@@ -291,6 +302,51 @@ class QuaternionBSpline:
         self._seg_theta2 = sliding_window_view(_quat.dot3(links, links), 3)
         self._fast = SegmentTable.from_controls(self.times, self._coeffs, q, links)
         self.__dict__.pop("_rows", None)  # the point-query rows follow the table
+
+    def save(self, path, metadata: dict | None = None) -> None:
+        """Write the spline to a JSON file (format: :mod:`quatspline.spline_file`).
+
+        ``metadata`` (JSON values) is stored verbatim under ``"metadata"`` and
+        comes back as :attr:`metadata` after :meth:`load`; None keeps the
+        spline's own :attr:`metadata`.
+        """
+        spline_file.write(self, path, metadata)
+
+    @classmethod
+    def load(cls, path) -> QuaternionBSpline:
+        """Read a spline written by :meth:`save`; it evaluates bit-identically, unsolved.
+
+        Raises ValueError for a corrupt file or one written by a newer format
+        version.
+        """
+        doc = spline_file.read(path)
+        self = cls.__new__(cls)
+        try:
+            _validate.choice(doc["boundary"], BOUNDARIES, "boundary")
+            _validate.choice(doc["solver"], SOLVERS, "solver")
+            _validate.choice(doc["knot_extension"], KNOT_EXTENSIONS, "knot_extension")
+            t = _validate.times_array(doc["times"], 2)
+        except ValueError as err:
+            raise ValueError(f"{path}: spline file: {err}") from None
+        knots = extend_knots(t, doc["knot_extension"])
+        if not np.array_equal(knots, doc["knots"]):
+            raise ValueError(f"{path}: spline file knots do not follow from its times")
+        self.boundary, self.solver = doc["boundary"], doc["solver"]
+        self.extrapolate, self.knot_extension = doc["extrapolate"], doc["knot_extension"]
+        self.start_rate, self.end_rate = doc["start_rate"], doc["end_rate"]
+        self.tol, self.max_iter = doc["tol"], doc["max_iter"]
+        data = doc["quaternions"]
+        t.setflags(write=False)
+        data.setflags(write=False)
+        knots.setflags(write=False)
+        self.times, self._data, self.knots = t, data, knots
+        self._coeffs = cumulative_basis(knots)
+        self._h = np.diff(t)
+        self.iterations, self.residual = doc["iterations"], doc["residual"]
+        self.residual_history, self.converged = doc["residual_history"], doc["converged"]
+        self.metadata = doc["metadata"]
+        self._set_state(doc["controls"], doc["links"], exact=True)
+        return self
 
     @property
     def control_points(self) -> Rotation:
@@ -339,10 +395,12 @@ class QuaternionBSpline:
         scalar = tq.ndim == 0
         tq = np.atleast_1d(tq)
         out = np.empty((tq.size, 4 if order == 0 else 3))
-        if fast:
-            self._fast.evaluate(tq, order, out)
-        else:
-            self._evaluate_generic(tq, order, frame, out)
+        # Far extrapolation may overflow the end polynomials: refused below.
+        with np.errstate(over="ignore", invalid="ignore"):
+            if fast:
+                self._fast.evaluate(tq, order, out)
+            else:
+                self._evaluate_generic(tq, order, frame, out)
         if self.extrapolate and not np.all(np.isfinite(out)):
             raise ValueError(_TOO_FAR)
         if order == 0:
@@ -356,7 +414,10 @@ class QuaternionBSpline:
             if not self.extrapolate or not math.isfinite(x):
                 _validate.query_times(x, self.times[0], self.times[-1], self.extrapolate)
         seg = min(max(bisect.bisect_right(times, x) - 1, 0), len(times) - 2)
-        out = _fasteval.evaluate_point(self._rows[seg], x, order)
+        try:
+            out = _fasteval.evaluate_point(self._rows[seg], x, order)
+        except (ValueError, OverflowError):  # math.sin(inf): the polynomials overflowed
+            raise ValueError(_TOO_FAR) from None
         if not all(map(math.isfinite, out)):
             raise ValueError(_TOO_FAR)
         return out
