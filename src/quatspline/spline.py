@@ -10,11 +10,24 @@ on a non-uniform knot vector, with control points solved so that
 
 from __future__ import annotations
 
+import bisect
+import functools
+import math
+
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.transform import Rotation
 
-from quatspline import _fastfit, _kernel, _quat, _validate
+from quatspline import (
+    _fasteval,
+    _fastfit,
+    _freelink,
+    _kernel,
+    _quat,
+    _rotation,
+    _validate,
+    spline_file,
+)
 from quatspline._fasteval import SegmentTable
 from quatspline.basis import (
     KNOT_EXTENSIONS,
@@ -23,7 +36,8 @@ from quatspline.basis import (
     interpolation_weights,
 )
 from quatspline.boundary import BOUNDARIES, EndCondition
-from quatspline.solvers import fixed_point, newton
+from quatspline.errors import ConvergenceError
+from quatspline.solvers import SolveResult, fixed_point, newton
 
 __all__ = ["QuaternionBSpline", "SOLVERS", "BOUNDARIES"]
 
@@ -31,6 +45,63 @@ SOLVERS = ("fixed-point", "newton")
 _DEFAULT_MAX_ITER = {"fixed-point": 1000, "newton": 50}
 _FRAMES = ("body", "space")
 _CHUNK = 4096  # query points per block of the reference kernel
+_SMALL_BATCH = 8  # up to this many query times: the Python-float path, point by point
+_TOO_FAR = (
+    "query time too far beyond the data range: the extrapolated end polynomials overflow"
+)
+#: Max angle (rad) between an accepted curve and its data (or 10 tol if larger).
+CURVE_TOL = 1e-12
+# Data steps (rad) above which the shortest-arc Newton is not tried: its links
+# would reach pi almost at once (random rotations); free links go straight on.
+_SHORTEST_ARC_STEPS = 0.5 * np.pi
+
+
+def _solve_newton(data, a, b, start, end, tol, max_iter):
+    """Shortest-arc banded Newton; where it gives up, free-link Newton (links beyond pi).
+
+    Returns the solve result and the links (None: shortest arcs of the controls).
+    """
+    steps = _fastfit.relative_angles(data[:-1], data[1:])
+    if steps.size and float(np.max(steps)) > _SHORTEST_ARC_STEPS:
+        first = ConvergenceError("skipped: data steps above 90 degrees", iterations=0)
+    else:
+        try:
+            guess = _freelink.initial_state(data)[0]
+            return newton(guess, data, a, b, start, end, tol, max_iter), None
+        except ConvergenceError as err:
+            first = err
+
+    def ends(lam):
+        # End conditions of the data scaled by lam along their geodesics.
+        if lam == 1.0:
+            return start, end
+        if start.kind == "paper":
+            q0, _ = _freelink.initial_state(_freelink.geodesic_scaled(data, lam))
+            targets = (q0[0], q0[-1])
+        elif start.kind == "clamped":
+            targets = (lam * start.target, lam * end.target)
+        else:
+            return start, end
+        return tuple(
+            EndCondition(c.kind, c.side, c.coeffs, c.h, tgt)
+            for c, tgt in zip((start, end), targets, strict=True)
+        )
+
+    fl = _freelink.solve(data, a, b, ends, tol, max_iter)
+    # One history: the first stage's from its initial guess, then each further step.
+    history = list(first.history) + list(fl.history[1:])
+    iterations = (first.iterations or 0) + fl.iterations
+    if not fl.converged:
+        raise ConvergenceError(
+            f"no interpolating curve found (boundary {start.kind!r}): shortest-arc Newton: "
+            f"{first}; free-link Newton: {fl.reason}. Try another boundary, more data points "
+            "between large rotation steps (steps near 180 degrees are ambiguous), or a larger "
+            "max_iter",
+            iterations=iterations,
+            residual=history[-1] if history else None,
+            history=history,
+        )
+    return SolveResult(fl.controls, iterations, history), fl.links
 
 
 class QuaternionBSpline:
@@ -128,20 +199,24 @@ class QuaternionBSpline:
         times,
         rotations,
         boundary: str = "paper",
-        solver: str = "fixed-point",
+        solver: str = "newton",
         start_rate=None,
         end_rate=None,
         tol: float = 1e-14,
         max_iter: int | None = None,
         extrapolate: bool = False,
         knot_extension: str = "repeat",
+        scalar_first: bool = False,
     ):
         _validate.choice(boundary, BOUNDARIES, "boundary")
         _validate.choice(solver, SOLVERS, "solver")
         _validate.choice(knot_extension, KNOT_EXTENSIONS, "knot_extension")
         min_points = 4 if boundary == "not-a-knot" or knot_extension == "mirror" else 2
         t = _validate.times_array(times, min_points)
-        data = _validate.quaternions(rotations, t.size)
+        data = _validate.quaternions(
+            rotations, t.size, _validate.flag(scalar_first, "scalar_first")
+        )
+        extrapolate = _validate.flag(extrapolate, "extrapolate")
         if solver == "fixed-point" and boundary != "paper":
             raise ValueError(
                 f"solver='fixed-point' (the paper's eq. 14) supports only boundary='paper', "
@@ -160,9 +235,15 @@ class QuaternionBSpline:
         self.max_iter = _validate.positive_int(
             _DEFAULT_MAX_ITER[solver] if max_iter is None else max_iter, "max_iter"
         )
-        self.boundary, self.solver, self.extrapolate = boundary, solver, bool(extrapolate)
-        self.times = t
+        self.boundary, self.solver, self.extrapolate = boundary, solver, extrapolate
+        self.knot_extension = knot_extension
+        self.start_rate, self.end_rate = start_rate, end_rate
+        t.setflags(write=False)
+        data.setflags(write=False)
+        self.times, self._data = t, data
+        self.metadata: dict = {}
         self.knots = extend_knots(t, knot_extension)
+        self.knots.setflags(write=False)
         self._coeffs = cumulative_basis(self.knots)
         self._h = np.diff(t)
         a, b = interpolation_weights(self._coeffs)
@@ -172,42 +253,100 @@ class QuaternionBSpline:
             data[0], _quat.exp(_quat.log(_quat.mul(_quat.conj(data[0]), data[1])), -1.0)
         )
         q_end = _quat.mul(data[-1], _quat.exp(_quat.log(_quat.mul(_quat.conj(data[-2]), data[-1]))))
+        start, end = (
+            EndCondition(boundary, side, self._coeffs, self._h, target)
+            for side, target in (
+                ("start", q_start if boundary == "paper" else start_rate),
+                ("end", q_end if boundary == "paper" else end_rate),
+            )
+        )
         if solver == "fixed-point":
             result = fixed_point(data, a, b, q_start, q_end, self.tol, self.max_iter)
+            links = None
         else:
-            target = (
-                {"start": q_start, "end": q_end}
-                if boundary == "paper"
-                else {"start": start_rate, "end": end_rate}
-            )
-            start, end = (
-                EndCondition(boundary, side, self._coeffs, self._h, target[side])
-                for side in ("start", "end")
-            )
-            guess = np.concatenate([q_start[None], data, q_end[None]])
-            result = newton(guess, data, a, b, start, end, self.tol, self.max_iter)
+            result, links = _solve_newton(data, a, b, start, end, self.tol, self.max_iter)
         self.iterations = result.iterations
         self.residual_history = result.history
         self.converged = result.converged
-        self._set_controls(result.controls)
+        self._set_state(result.controls, links)
         # Max angle between s(T_i) (the fast evaluation path) and Q_i.
         curve = np.empty((t.size, 4))
         self._fast.evaluate(t, 0, curve)
         self.residual = float(np.max(_fastfit.relative_angles(curve, data)))
+        if not self.residual <= max(10.0 * self.tol, CURVE_TOL):
+            raise ConvergenceError(
+                f"the solved curve misses the data by {self.residual:.3g} rad at the data "
+                f"times (solver {solver!r}, boundary {boundary!r}); the equations were solved "
+                "but the evaluated curve does not interpolate: the data are too coarse for a "
+                "stable curve",
+                iterations=self.iterations,
+                residual=self.residual,
+                history=self.residual_history,
+            )
 
-    def _set_controls(self, controls: np.ndarray) -> None:
-        # Continuous signs (q_c . q_{c-1} >= 0) for readable control points.
+    def _set_state(self, controls: np.ndarray, links: np.ndarray | None, exact=False) -> None:
+        # Controls q_{-1}..q_n and links w_0..w_n; links None: shortest arcs of the
+        # controls. ``exact``: take both as given (a loaded file), no normalising.
         q = np.array(controls, dtype=float)
-        q = _quat.continuous_signs(q)
-        q /= np.sqrt(np.sum(q * q, axis=1))[:, None]
-        self._controls = q
-        links = _fastfit.link_vectors(q)
+        if not exact:
+            q /= np.sqrt(np.sum(q * q, axis=1))[:, None]
+        if links is None:
+            q = _quat.continuous_signs(q)
+            links = _fastfit.link_vectors(q)
+        links = np.array(links, dtype=float)
+        self._controls, self._links = q, links
         nseg = self._h.size
         # Read-only views: segment i uses q_{i-1} (array position i) and links i, i+1, i+2.
         self._seg_prev = q[:nseg]
         self._seg_links = sliding_window_view(links, 3, axis=0).transpose(0, 2, 1)
         self._seg_theta2 = sliding_window_view(_quat.dot3(links, links), 3)
         self._fast = SegmentTable.from_controls(self.times, self._coeffs, q, links)
+        self.__dict__.pop("_rows", None)  # the point-query rows follow the table
+
+    def save(self, path, metadata: dict | None = None) -> None:
+        """Write the spline to a JSON file (format: :mod:`quatspline.spline_file`).
+
+        ``metadata`` (JSON values) is stored verbatim under ``"metadata"`` and
+        comes back as :attr:`metadata` after :meth:`load`; None keeps the
+        spline's own :attr:`metadata`.
+        """
+        spline_file.write(self, path, metadata)
+
+    @classmethod
+    def load(cls, path) -> QuaternionBSpline:
+        """Read a spline written by :meth:`save`; it evaluates bit-identically, unsolved.
+
+        Raises ValueError for a corrupt file or one written by a newer format
+        version.
+        """
+        doc = spline_file.read(path)
+        self = cls.__new__(cls)
+        try:
+            _validate.choice(doc["boundary"], BOUNDARIES, "boundary")
+            _validate.choice(doc["solver"], SOLVERS, "solver")
+            _validate.choice(doc["knot_extension"], KNOT_EXTENSIONS, "knot_extension")
+            t = _validate.times_array(doc["times"], 2)
+        except ValueError as err:
+            raise ValueError(f"{path}: spline file: {err}") from None
+        knots = extend_knots(t, doc["knot_extension"])
+        if not np.array_equal(knots, doc["knots"]):
+            raise ValueError(f"{path}: spline file knots do not follow from its times")
+        self.boundary, self.solver = doc["boundary"], doc["solver"]
+        self.extrapolate, self.knot_extension = doc["extrapolate"], doc["knot_extension"]
+        self.start_rate, self.end_rate = doc["start_rate"], doc["end_rate"]
+        self.tol, self.max_iter = doc["tol"], doc["max_iter"]
+        data = doc["quaternions"]
+        t.setflags(write=False)
+        data.setflags(write=False)
+        knots.setflags(write=False)
+        self.times, self._data, self.knots = t, data, knots
+        self._coeffs = cumulative_basis(knots)
+        self._h = np.diff(t)
+        self.iterations, self.residual = doc["iterations"], doc["residual"]
+        self.residual_history, self.converged = doc["residual_history"], doc["converged"]
+        self.metadata = doc["metadata"]
+        self._set_state(doc["controls"], doc["links"], exact=True)
+        return self
 
     @property
     def control_points(self) -> Rotation:
@@ -237,21 +376,65 @@ class QuaternionBSpline:
             A Rotation (single for scalar ``t``) for ``order=0``, else an
             array of shape (N, 3) or (3,).
         """
-        if isinstance(order, bool) or order not in (0, 1, 2, 3):
-            raise ValueError(f"order must be 0, 1, 2 or 3, got {order!r}")
-        _validate.choice(frame, _FRAMES, "frame")
+        order = _validate.order(order)
+        if frame != "body":
+            _validate.choice(frame, _FRAMES, "frame")
+        fast = order == 0 or (order == 1 and frame == "body")
+        if fast:
+            # One or a few query times: Python floats, point by point.
+            if type(t) is float or type(t) is int:
+                return self._point(float(t), order)
+            arr = np.asarray(t)
+            if arr.dtype.kind in "fiu":
+                if arr.ndim == 0:
+                    return self._point(float(arr), order)
+                if arr.ndim == 1 and 0 < arr.size <= _SMALL_BATCH:
+                    out = np.array([self._point_values(x, order) for x in arr.tolist()])
+                    return _rotation.from_unit_quat(out) if order == 0 else out
         tq = _validate.query_times(t, self.times[0], self.times[-1], self.extrapolate)
         scalar = tq.ndim == 0
         tq = np.atleast_1d(tq)
         out = np.empty((tq.size, 4 if order == 0 else 3))
-        if order == 0 or (order == 1 and frame == "body"):
-            self._fast.evaluate(tq, order, out)
-        else:
-            self._evaluate_generic(tq, order, frame, out)
+        # Far extrapolation may overflow the end polynomials: refused below.
+        with np.errstate(over="ignore", invalid="ignore"):
+            if fast:
+                self._fast.evaluate(tq, order, out)
+            else:
+                self._evaluate_generic(tq, order, frame, out)
+        if self.extrapolate and not np.all(np.isfinite(out)):
+            raise ValueError(_TOO_FAR)
         if order == 0:
-            rot = Rotation.from_quat(out)
-            return rot[0] if scalar else rot
+            return _rotation.from_unit_quat(out[0] if scalar else out)
         return out[0] if scalar else out
+
+    def _point_values(self, x: float, order: int) -> list:
+        """Quaternion or body rate at one time (Python floats; checks the range)."""
+        times = self._times_list
+        if not times[0] <= x <= times[-1]:
+            if not self.extrapolate or not math.isfinite(x):
+                _validate.query_times(x, self.times[0], self.times[-1], self.extrapolate)
+        seg = min(max(bisect.bisect_right(times, x) - 1, 0), len(times) - 2)
+        try:
+            out = _fasteval.evaluate_point(self._rows[seg], x, order)
+        except (ValueError, OverflowError):  # math.sin(inf): the polynomials overflowed
+            raise ValueError(_TOO_FAR) from None
+        if not all(map(math.isfinite, out)):
+            raise ValueError(_TOO_FAR)
+        return out
+
+    def _point(self, x: float, order: int):
+        out = self._point_values(x, order)
+        if order == 0:
+            return _rotation.from_unit_quat(out)
+        return np.array(out)
+
+    @functools.cached_property
+    def _rows(self) -> list:
+        return _fasteval.point_rows(self._fast)
+
+    @functools.cached_property
+    def _times_list(self) -> list:
+        return self.times.tolist()
 
     def _evaluate_generic(self, tq, order, frame, out, seg=None):
         # Reference kernel (all orders, both frames), block by block. ``seg``

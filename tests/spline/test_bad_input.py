@@ -3,7 +3,7 @@ import pytest
 from cases import smooth_path
 from scipy.spatial.transform import Rotation
 
-from quatspline import ConvergenceError, QuaternionBSpline
+from quatspline import ConvergenceError, QuaternionBSpline, angle_between
 
 
 @pytest.fixture(scope="module")
@@ -71,7 +71,9 @@ def test_names_and_combinations(data):
         QuaternionBSpline(t, r, solver="lbfgs")
     for bc in ("natural", "clamped", "not-a-knot"):
         with pytest.raises(ValueError, match=f"supports only boundary='paper', not '{bc}'"):
-            QuaternionBSpline(t, r, boundary=bc, start_rate=[0, 0, 0], end_rate=[0, 0, 0])
+            QuaternionBSpline(
+                t, r, boundary=bc, solver="fixed-point", start_rate=[0, 0, 0], end_rate=[0, 0, 0]
+            )
     with pytest.raises(ValueError, match="needs both start_rate and end_rate"):
         QuaternionBSpline(t, r, boundary="clamped", solver="newton", start_rate=[0, 0, 0])
     with pytest.raises(ValueError, match="apply only to boundary='clamped'"):
@@ -110,16 +112,17 @@ def test_query_outside_range_and_bad_order(data):
 def test_not_converging_within_max_iter_raises(data):
     t, r = data
     with pytest.raises(ConvergenceError, match="did not reach tol=1e-14 rad in 3 sweeps") as info:
-        QuaternionBSpline(t, r, max_iter=3)
+        QuaternionBSpline(t, r, solver="fixed-point", max_iter=3)
     assert info.value.iterations == 3 and info.value.residual > 1e-14
     assert len(info.value.history) == 4
     with pytest.raises(ConvergenceError, match="Newton did not reach"):
         QuaternionBSpline(t, r, solver="newton", max_iter=1)
 
 
-def test_steps_near_pi_fail_loudly():
-    # 170 degrees between neighbours about a wandering axis: no valid curve is
-    # found, and neither solver may return one silently.
+def test_steps_near_pi_fixed_point_fails_loudly_newton_fits():
+    # 170 degrees between neighbours about a wandering axis: the paper's
+    # shortest-arc eq. (14) finds no curve and must say so; Newton with free
+    # links (beyond pi) fits it, verified by evaluating the curve.
     t = np.arange(8.0)
     steps = [np.array([np.sin(k), 0.3, np.cos(k)]) for k in range(7)]
     steps = [Rotation.from_rotvec(np.radians(170.0) * v / np.linalg.norm(v)) for v in steps]
@@ -127,10 +130,12 @@ def test_steps_near_pi_fail_loudly():
     for step in steps:
         rots.append(rots[-1] * step)
     r = Rotation.concatenate(rots)
-    for solver in ("fixed-point", "newton"):
-        with pytest.raises(ConvergenceError) as info:
-            QuaternionBSpline(t, r, solver=solver)
-        assert info.value.residual > 1e-3
+    with pytest.raises(ConvergenceError) as info:
+        QuaternionBSpline(t, r, solver="fixed-point")
+    assert info.value.residual > 1e-3
+    s = QuaternionBSpline(t, r, solver="newton")
+    assert np.max(angle_between(s(t), r)) <= 1e-12
+    assert np.max(np.linalg.norm(s._links, axis=1)) > np.pi  # needs links beyond pi
 
 
 def test_steps_near_pi_about_one_axis_are_fine():

@@ -24,7 +24,7 @@ def path():
 
 def test_fixed_point_interpolates(path):
     t, r = path
-    s = QuaternionBSpline(t, r)
+    s = QuaternionBSpline(t, r, solver="fixed-point")
     assert s.solver == "fixed-point" and s.boundary == "paper"
     assert s.residual <= 1e-13
     assert len(s.control_points) == t.size + 2
@@ -39,8 +39,9 @@ def test_newton_converges_quadratically_for_every_boundary(path, boundary, kw):
     assert s.residual <= 1e-13
     assert s.iterations <= 6
     hist = np.array(s.residual_history)
-    # Quadratic: while above rounding, each residual is below C * previous^2.
-    above = hist[:-1] > 1e-9
+    # Quadratic: while above rounding, each residual is below C * previous^2
+    # (a step that lands on the rounding floor, ~1e-15, says nothing).
+    above = (hist[:-1] > 1e-9) & (hist[1:] > 1e-13)
     ratios = hist[1:][above] / hist[:-1][above] ** 2
     assert np.all(ratios < 50.0), ratios
 
@@ -77,7 +78,7 @@ def test_uniform_times_reduce_to_paper_eq15():
     t, r = smooth_path(12, seed=4, ratio=1.0)
     t = np.arange(12.0)  # uniform knots
     ref = _paper_eq15_uniform(r.as_quat(), sweeps=200)
-    s = QuaternionBSpline(t, r)
+    s = QuaternionBSpline(t, r, solver="fixed-point")
     assert np.max(angle_between(s.control_points, ref)) < 1e-13
     # And the uniform eq. (12) holds at every data point with 5/6 and 1/6.
     q = s.control_points
@@ -196,20 +197,28 @@ def test_clamped_boundary_matches_given_rates(path):
     np.testing.assert_allclose(s(t[-1], 1), w1, atol=1e-13)
 
 
-def test_unreachable_clamped_rates_raise_convergence_error(path):
+def test_large_clamped_rates_need_free_links(path):
     t, r = path
-    # Ten times the curve's own end rates would need a control step beyond pi.
+    # Ten times the curve's own end rates need a control step beyond pi: the
+    # shortest-arc Newton hands over to free links, which fit them.
+    w0, w1 = [0.3, -0.1, 0.2], [-0.2, 0.0, 0.4]
+    s = QuaternionBSpline(t, r, solver="newton", boundary="clamped", start_rate=w0, end_rate=w1)
+    assert s.residual <= 1e-12
+    np.testing.assert_allclose(s(t[0], 1), w0, atol=1e-12)
+    np.testing.assert_allclose(s(t[-1], 1), w1, atol=1e-12)
+    assert len(s.residual_history) == s.iterations + 1
+
+
+def test_step_limit_raises_convergence_error(path):
+    t, r = path
     with pytest.raises(ConvergenceError) as info:
         QuaternionBSpline(
-            t,
-            r,
-            solver="newton",
-            boundary="clamped",
-            start_rate=[0.3, -0.1, 0.2],
-            end_rate=[-0.2, 0.0, 0.4],
+            t, r, solver="newton", boundary="clamped", start_rate=[0.3, -0.1, 0.2],
+            end_rate=[-0.2, 0.0, 0.4], max_iter=2,
         )
-    assert info.value.iterations >= 1 and info.value.residual > 1e-3
+    assert info.value.iterations >= 1 and info.value.residual > 1e-12
     assert len(info.value.history) == info.value.iterations + 1
+    assert "no interpolating curve found" in str(info.value)
 
 
 def test_not_a_knot_has_continuous_jerk_at_second_and_penultimate_knots(path):
@@ -289,7 +298,7 @@ def test_property_interpolation_on_random_nonuniform_knots(n, seed, step, ratio)
     t, r = smooth_path(n, seed=seed, step=step, ratio=ratio)
     newton = QuaternionBSpline(t, r, solver="newton")
     assert newton.residual <= 1e-13
-    fixed = QuaternionBSpline(t, r)
+    fixed = QuaternionBSpline(t, r, solver="fixed-point")
     assert fixed.residual <= 1e-13
     tq = np.linspace(t[0], t[-1], 97)
     assert np.max(angle_between(newton(tq), fixed(tq))) < 1e-12
