@@ -43,7 +43,7 @@ rule paper_figures:
             for e in FIGURE_FILES
         ],
     params:
-        out_dir=f"{RESULTS}/figures",
+        out_dir=lambda w: f"{RESULTS}/figures",
     log:
         f"{LOGS}/figures/paper_figures.log",
     shell:

@@ -39,7 +39,18 @@ rule user_table_figures:
         code=TABLE_CODE + lib("study/table_figures.py", "study/figures.py", "study/plotting.py",
                               "study/*.mplstyle"),
     output:
-        [f"{RESULTS}/figures/tables/{{table}}/{f}.{e}" for f in TABLE_FIGURES for e in FIGURE_FILES],
+        [
+            report(
+                f"{RESULTS}/figures/tables/{{table}}/{f}.{e}",
+                category="Your tables",
+                subcategory="{table}",
+                caption=f"../report/table_{f}.rst",
+            )
+            if e == "png"
+            else f"{RESULTS}/figures/tables/{{table}}/{f}.{e}"
+            for f in TABLE_FIGURES
+            for e in FIGURE_FILES
+        ],
     params:
         entry=lambda w: TABLES[w.table],
         boundaries=config["boundaries"],
