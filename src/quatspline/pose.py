@@ -93,6 +93,8 @@ class PoseSpline:
         The wheel-centre cubic (a ``CubicSpline``), mm against mm.
     position_bc : str or None
         ``"natural"``, ``"not-a-knot"`` or ``"clamped"``.
+    metadata : dict or None
+        After :meth:`load`, the ``metadata`` given to :meth:`save`.
     """
 
     def __init__(
@@ -118,6 +120,7 @@ class PoseSpline:
             **options,
         )
         self.position, self.position_bc = None, None
+        self.metadata = None  # the ``metadata`` a loaded file was saved with
         if wheel_centre is not None:
             p = np.asarray(wheel_centre, dtype=float)
             t = self.orientation.times

@@ -61,7 +61,7 @@ def test_velocity_is_the_derivative(table):
 
 def test_pose_without_wheel_centre_and_bad_input(table):
     pose = PoseSpline(table.travel, table.rotation)
-    assert not pose.has_position and pose.pose(0.0)[1] is None
+    assert not pose.has_position and pose.pose(0.0)[1] is None and pose.metadata is None
     with pytest.raises(ValueError, match="no wheel-centre positions"):
         pose.wheel_centre(0.0)
     with pytest.raises(ValueError, match=r"shape \(33, 3\)"):
