@@ -41,6 +41,7 @@ include: "workflow/rules/recordings.smk"
 include: "workflow/rules/studies.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/design.smk"
+include: "workflow/rules/tables.smk"
 
 
 if not RUN:  # the README's copies come from the full grid only

@@ -36,6 +36,7 @@ rule report:
         solver_study=f"{RESULTS}/solver_study.csv",
         truth_check=f"{RESULTS}/truth_check.csv",
         design=[f"{RESULTS}/design/{g}.csv" for g in GEOMETRIES] if config.get("design") else [],
+        tables=[f"{RESULTS}/tables.csv"] if TABLES else [],
         code=lib("study/claims.py", "study/report.py", "study/steps.py", "study/design.py"),
     output:
         report=report(f"{RESULTS}/report.md", category="Tables", caption="../report/report.rst",

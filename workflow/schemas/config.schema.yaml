@@ -144,6 +144,27 @@ properties:
     properties:
       angle_tol_rad: {type: number, exclusiveMinimum: 0}
       wheel_center_tol_mm: {type: number, exclusiveMinimum: 0}
+  tables:
+    type: array
+    description: users' look-up tables (see configs/config.yaml)
+    items:
+      type: object
+      additionalProperties: false
+      properties:
+        name: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
+        csv: {type: string}
+        truth: {type: string}
+        options:
+          type: object
+          additionalProperties: false
+          properties:
+            time_column: {type: string}
+            orientation: {enum: [quaternion, matrix, euler]}
+            columns: {type: array, items: {type: string}}
+            scalar_first: {type: boolean}
+            euler: {type: string}
+            degrees: {type: boolean}
+      required: [name, csv]
 required: [geometry_dir, geometries, travel_range, truth_samples, n_points,
            constant_angle_rtol, variants, boundaries, solvers, tol, max_iter, paper_method,
            interior, peers, convergence, robustness, claims]

@@ -203,7 +203,7 @@ def _panels_per_n(
     data = data[data[by].isin(list(values))][["n", by, "travel_mm", "theta_e"]]
     with style():
         fig, axes = plt.subplots(
-            1, len(ns), figsize=(max(3.2 * len(ns), 5.0), 3.9), sharey=True, squeeze=False
+            1, len(ns), figsize=(max(3.2 * len(ns), 5.5), 3.9), sharey=True, squeeze=False
         )
         for ax, n in zip(axes[0], ns, strict=True):
             for i, v in enumerate(values):

@@ -173,6 +173,7 @@ def write_report(
                     "datapoint_max_err",
                     "iterations",
                     "residual_rad",
+                    "wc_max_err_mm",
                 ]
             ].rename(
                 columns={
@@ -184,6 +185,7 @@ def write_report(
                     "datapoint_max_err": "theta_e at data",
                     "iterations": "sweeps",
                     "residual_rad": "residual (rad)",
+                    "wc_max_err_mm": "wheel centre max err (mm)",
                 }
             )
         ),
