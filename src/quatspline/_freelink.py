@@ -51,7 +51,8 @@ __all__ = ["FreeLinkResult", "solve", "initial_state", "geodesic_scaled"]
 
 MAX_JUMP = 0.5  # rad: largest link change accepted between continuation steps
 _ARMIJO = 1e-4
-_MAX_HALVINGS = 40
+_MAX_HALVINGS = 20
+_CORRECTOR_STEPS = 15  # a corrector that needs more has left its branch: halve the step
 _COMPLEX_STEP = 1e-30
 
 
@@ -249,6 +250,73 @@ class _System:
         return q_new, w + alpha * dw
 
 
+class Blend:
+    """End condition ``(1 - mu) first + mu second`` (both written in the links).
+
+    A square system for every ``mu``: continuing ``mu`` from 0 to 1 carries a
+    solution with ``first`` ends (e.g. natural, which almost always
+    converges) over to ``second`` ends (e.g. not-a-knot).
+    """
+
+    def __init__(self, first: EndCondition, second: EndCondition, mu: float):
+        self.first, self.second, self.mu = first, second, mu
+        self.kind, self.side = "blend", first.side
+        self.link_width = max(first.link_width, second.link_width)
+
+    def _window(self, cond, links):
+        k = cond.link_width
+        return links[..., :k, :] if self.side == "start" else links[..., links.shape[-2] - k :, :]
+
+    def residual_links(self, links):
+        a = self.first.residual_links(self._window(self.first, links))
+        b = self.second.residual_links(self._window(self.second, links))
+        return (1.0 - self.mu) * a + self.mu * b
+
+    def scale_links(self, links):
+        a = self.first.scale_links(self._window(self.first, links))
+        b = self.second.scale_links(self._window(self.second, links))
+        return (1.0 - self.mu) * a + self.mu * b
+
+
+def boundary_homotopy(data, a, b, first, second, guess, tol, max_iter, history):
+    """Continue a solution (q, w) with ``first`` ends to ``second`` ends.
+
+    ``first``, ``second``: (start, end) pairs. Returns (q, w, converged, reason).
+    """
+    q, w = guess
+    mu, dmu = 0.0, 0.25
+    used, budget = 0, 10 * max_iter
+    while mu < 1.0:
+        if used > budget:
+            return q, w, False, f"more than {budget} corrector steps"
+        new = min(1.0, mu + dmu)
+        ends = [Blend(f, s_, new) for f, s_ in zip(first, second, strict=True)]
+        system = _System(data, a, b, *ends)
+        sub: list = []
+        qn, wn, ok, _ = _newton(
+            system,
+            data,
+            q,
+            w,
+            tol if new == 1.0 else max(tol, 1e-10),
+            min(max_iter, _CORRECTOR_STEPS),
+            sub,
+        )
+        used += len(sub)
+        if ok:
+            history.extend(sub[1:])
+            q, w, mu = qn, wn, new
+            dmu = min(0.5, 1.5 * dmu)
+        else:
+            dmu *= 0.5
+            if dmu < 1e-4:
+                return q, w, False, f"boundary homotopy step below 1e-4 at mu={mu:.4g}"
+    if mu == 1.0:
+        # The last corrector ran with the blend at mu = 1: exactly the second ends.
+        return q, w, True, ""
+    return q, w, False, "boundary homotopy did not reach mu = 1"
+
+
 def _max_norm(v):
     return float(np.sqrt(np.max(np.sum(v * v, axis=-1)))) if v.size else 0.0
 
@@ -288,7 +356,7 @@ def _newton(system, data, q, w, tol, max_iter, history):
     return q, w, meas <= tol, "" if meas <= tol else f"step limit {max_iter} reached"
 
 
-def solve(data, a, b, ends, tol, max_iter):
+def solve(data, a, b, ends, tol, max_iter, via=None):
     """Free-link Newton, then path following in lambda where it stalls.
 
     ``ends(lam)`` returns the (start, end) :class:`EndCondition` pair for the
@@ -309,20 +377,37 @@ def solve(data, a, b, ends, tol, max_iter):
     steps = len(history) - 1
     if ok:
         return FreeLinkResult(q, w, steps, history, True)
-    return FreeLinkResult(
-        q,
-        w,
-        steps,
-        history,
-        False,
-        f"Newton from the data steps: {first_reason}; path following: {reason}",
-    )
+    why = f"Newton from the data steps: {first_reason}; path following: {reason}"
+    if via is not None:
+        # From the solution with other ends (``via``: (start, end), e.g. natural):
+        # Newton directly, else a homotopy in the end conditions.
+        sub: list = []
+        first = solve(data, a, b, lambda lam: via, tol, max_iter)
+        if first.converged:
+            system = _System(data, a, b, *ends(1.0))
+            q, w, ok, reason = _newton(
+                system, data, first.controls, first.links, tol, max_iter, sub
+            )
+            if ok:
+                history.extend(first.history[1:] + sub[1:])
+                return FreeLinkResult(q, w, len(history) - 1, history, True)
+            sub = []
+            q, w, ok, reason = boundary_homotopy(
+                data, a, b, via, ends(1.0), (first.controls, first.links), tol, max_iter, sub
+            )
+            history.extend(first.history[1:] + sub)
+            if ok:
+                return FreeLinkResult(q, w, len(history) - 1, history, True)
+            why += f"; from {via[0].kind} ends: {reason}"
+        else:
+            why += f"; {via[0].kind} ends found no curve either"
+    return FreeLinkResult(q, w, len(history) - 1, history, False, why)
 
 
 def _continuation(data, a, b, ends, tol, max_iter, history):
     lam, dlam = 0.0, 0.25
     q = w = None
-    corrector_budget = 40 * max_iter
+    corrector_budget = 10 * max_iter
     used = 0
     while lam < 1.0:
         if used > corrector_budget:
@@ -338,7 +423,13 @@ def _continuation(data, a, b, ends, tol, max_iter, history):
         sub: list = []
         final = new == 1.0
         qn, wn, ok, _ = _newton(
-            system, target, qp, wp, tol if final else max(tol, 1e-10), max_iter, sub
+            system,
+            target,
+            qp,
+            wp,
+            tol if final else max(tol, 1e-10),
+            min(max_iter, _CORRECTOR_STEPS),
+            sub,
         )
         used += len(sub)
         jump = float(np.max(np.abs(wn - wp))) if ok else np.inf

@@ -87,7 +87,10 @@ def _solve_newton(data, a, b, start, end, tol, max_iter):
             for c, tgt in zip((start, end), targets, strict=True)
         )
 
-    fl = _freelink.solve(data, a, b, ends, tol, max_iter)
+    via = None
+    if start.kind in ("not-a-knot", "clamped"):
+        via = tuple(EndCondition("natural", c.side, c.coeffs, c.h) for c in (start, end))
+    fl = _freelink.solve(data, a, b, ends, tol, max_iter, via=via)
     # One history: the first stage's from its initial guess, then each further step.
     history = list(first.history) + list(fl.history[1:])
     iterations = (first.iterations or 0) + fl.iterations
