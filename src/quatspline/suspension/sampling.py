@@ -7,6 +7,9 @@
 * :func:`uniform_travel` -- uniformly spaced data-point travels;
 * :func:`datapoints_table` -- the look-up table at given travels.
 
+The two tables are pandas DataFrames (pandas comes with the ``study`` extra);
+everything else here needs only numpy and scipy.
+
 Quaternion columns are scalar-last ``(qx, qy, qz, qw)`` of the upright
 rotation from its design pose, with the sign continuous along travel and
 ``qw >= 0`` at (the sample closest to) travel 0. Angles between rotations use
@@ -15,8 +18,9 @@ rotation from its design pose, with the sign continuous along travel and
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.spatial.transform import Rotation
@@ -25,6 +29,9 @@ from quatspline._quat import continuous_signs
 from quatspline.errors import ConvergenceError
 from quatspline.metrics import successive_angles
 from quatspline.suspension.kinematics import DoubleWishbone, State
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "TRUTH_COLUMNS",
@@ -126,6 +133,8 @@ def truth_table(
         acceleration (rad/mm^2); wheel centre (mm) and its travel derivative;
         camber and toe (deg). ``attrs`` holds the geometry name and source.
     """
+    import pandas as pd  # the tables need the study extra; the rest of the package does not
+
     lo, hi = _check_range(model, travel_range)
     n = _check_count(n_samples, "n_samples")
     travel = np.linspace(lo, hi, n)
@@ -255,6 +264,8 @@ def datapoints_table(model: DoubleWishbone, travel) -> pd.DataFrame:
         truth columns (exact body/space rates -- the clamped spline boundary
         needs ``w_body`` at the ends --, wheel centre, camber, toe).
     """
+    import pandas as pd  # the tables need the study extra; the rest of the package does not
+
     t = np.asarray(travel, dtype=float)
     if t.ndim != 1 or t.size < 2:
         raise ValueError(f"travel must be a 1-D array of at least 2 values, got shape {t.shape}")
