@@ -93,7 +93,21 @@ def _max_angle(residual):
     return float(np.max(np.sqrt(np.sum(residual**2, axis=-1))))
 
 
-def fixed_point(data, a, b, start, end, tol, max_iter):
+#: Fixed-point sweeps before the budget is set from the measured contraction.
+FIXED_POINT_SWEEPS = 1000
+#: Hard limit of an adaptive fixed-point budget.
+FIXED_POINT_MAX_SWEEPS = 200_000
+_RATE_WINDOW = 50  # sweeps over which the contraction per sweep is measured
+
+
+def contraction(history, window=_RATE_WINDOW):
+    """Measured contraction per sweep over the last ``window`` sweeps (NaN if too short)."""
+    if len(history) <= window or not history[-1 - window] > 0:
+        return float("nan")
+    return float((history[-1] / history[-1 - window]) ** (1.0 / window))
+
+
+def fixed_point(data, a, b, start, end, tol, max_iter=None):
     """Paper eq. (14) with the paper's end conditions (17) and (19).
 
     ``q_i* = q_{i-1} (q_{i-1}^-1 Q_i (q_i^-1 q_{i+1})^{-b_i})^{1/a_i}``, swept in
@@ -101,27 +115,46 @@ def fixed_point(data, a, b, start, end, tol, max_iter):
     ``end`` are the fixed end controls ``q_{-1}`` and ``q_n``. Iterations count
     sweeps; the history holds the max residual angle after each sweep
     (index 0: the initial guess ``q_i = Q_i``).
+
+    ``max_iter`` None: an adaptive budget. After :data:`FIXED_POINT_SWEEPS`
+    sweeps the contraction per sweep ``rho`` is measured over the last 50; if
+    ``rho < 1`` the budget grows to 1.5 times the sweeps ``log(tol / r) /
+    log(rho)`` still needed (at most :data:`FIXED_POINT_MAX_SWEEPS`), so the
+    iteration converges wherever it contracts at all. An integer is a hard
+    limit.
     """
+    adaptive = max_iter is None
+    budget = FIXED_POINT_SWEEPS if adaptive else max_iter
     q = np.concatenate([start[None], data, end[None]])
     history = [_max_angle(interpolation_residual(q, data, a, b))]
     q_list = [tuple(r) for r in q.tolist()]
     data_list = [tuple(r) for r in data.tolist()]
     a_list, b_list = a.tolist(), b.tolist()
-    for sweep in range(1, max_iter + 1):
+    sweep = 0
+    while True:
         if history[-1] <= tol:
-            return SolveResult(q, sweep - 1, history)
+            return SolveResult(q, sweep, history)
+        if sweep >= budget:
+            rho = contraction(history)
+            if not (adaptive and rho < 1.0 and budget < FIXED_POINT_MAX_SWEEPS):
+                break
+            need = np.log(tol / history[-1]) / np.log(rho)
+            budget = int(min(FIXED_POINT_MAX_SWEEPS, sweep + np.ceil(1.5 * need) + 10))
+        sweep += 1
         _sweep.sweep(q_list, data_list, a_list, b_list)
         q = np.array(q_list)
         links = link_vectors(q)
         res = _max_angle(interpolation_residual(q, data, a, b))
         history.append(res)
         _check_links(links, sweep, history)
-        if sweep > _STALL_WINDOW and min(history[-_STALL_WINDOW:]) > 0.9 * min(
+        # No new minimum in a whole window: the iteration does not contract.
+        if sweep > _STALL_WINDOW and min(history[-_STALL_WINDOW:]) >= min(
             history[:-_STALL_WINDOW]
         ):
             raise ConvergenceError(
-                f"fixed-point iteration (eq. 14) stalled: no 10% progress in {_STALL_WINDOW} "
-                f"sweeps, residual {res:.3g} rad after {sweep} sweeps",
+                f"fixed-point iteration (eq. 14) stalled: no progress in {_STALL_WINDOW} "
+                f"sweeps, residual {res:.3g} rad after {sweep} sweeps; solver='newton' "
+                "solves the same equations",
                 iterations=sweep,
                 residual=res,
                 history=history,
@@ -137,12 +170,14 @@ def fixed_point(data, a, b, start, end, tol, max_iter):
                 residual=res,
                 history=history,
             )
-    if history[-1] <= tol:
-        return SolveResult(q, max_iter, history)
+    rho = contraction(history)
+    hint = (
+        f"; measured contraction {rho:.6f} per sweep" if np.isfinite(rho) else ""
+    )
     raise ConvergenceError(
-        f"fixed-point iteration (eq. 14) did not reach tol={tol:g} rad in {max_iter} sweeps; "
-        f"residual {history[-1]:.3g} rad",
-        iterations=max_iter,
+        f"fixed-point iteration (eq. 14) did not reach tol={tol:g} rad in {sweep} sweeps; "
+        f"residual {history[-1]:.3g} rad{hint}; solver='newton' solves the same equations",
+        iterations=sweep,
         residual=history[-1],
         history=history,
     )
@@ -330,9 +365,6 @@ def _measure(state, f, start, end):
 #: that interpolates to ``tol`` is accepted if its end conditions hold to this
 #: many times ``tol`` (scale-free measure).
 ROUNDING_FLOOR = 100.0
-#: Smallest line-search factor of the shortest-arc Newton before it hands over
-#: to the free-link solver (damped steps: far from a solution it can reach).
-MIN_DAMPING = 0.1
 
 
 def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, max_iter):
@@ -387,14 +419,6 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
             if _norm(f_trial) < norm0:
                 break
             step *= 0.5
-            if step < MIN_DAMPING and interp > tol:
-                raise ConvergenceError(
-                    f"Newton step damped below {MIN_DAMPING:g} after {it - 1} steps "
-                    f"(residual {history[-1]:.3g} rad): far from a shortest-arc solution",
-                    iterations=it - 1,
-                    residual=history[-1],
-                    history=history,
-                )
         else:
             if interp <= tol and history[-1] <= ROUNDING_FLOOR * tol:
                 return SolveResult(state.qc.T.copy(), it - 1, history)

@@ -42,7 +42,7 @@ from quatspline.solvers import SolveResult, fixed_point, newton
 __all__ = ["QuaternionBSpline", "SOLVERS", "BOUNDARIES"]
 
 SOLVERS = ("fixed-point", "newton")
-_DEFAULT_MAX_ITER = {"fixed-point": 1000, "newton": 50}
+_DEFAULT_MAX_ITER = {"fixed-point": None, "newton": 50}  # None: adaptive sweep budget
 _FRAMES = ("body", "space")
 _CHUNK = 4096  # query points per block of the reference kernel
 _SMALL_BATCH = 8  # up to this many query times: the Python-float path, point by point
@@ -235,8 +235,10 @@ class QuaternionBSpline:
                 f"start_rate and end_rate apply only to boundary='clamped', not {boundary!r}"
             )
         self.tol = _validate.positive_float(tol, "tol")
-        self.max_iter = _validate.positive_int(
-            _DEFAULT_MAX_ITER[solver] if max_iter is None else max_iter, "max_iter"
+        self.max_iter = (
+            _DEFAULT_MAX_ITER[solver]
+            if max_iter is None
+            else _validate.positive_int(max_iter, "max_iter")
         )
         self.boundary, self.solver, self.extrapolate = boundary, solver, extrapolate
         self.knot_extension = knot_extension

@@ -23,7 +23,8 @@ Format (version 1), one JSON object:
     End conditions; the rates (body frame, rad per unit of t) for
     ``"clamped"``, else null.
 ``solver``
-    ``{"name", "tol" (rad), "max_iter"}`` as used for the fit.
+    ``{"name", "tol" (rad), "max_iter"}`` as used for the fit (``max_iter``
+    null: the fixed point's adaptive sweep budget).
 ``extrapolate``
     Whether queries beyond the data range are allowed.
 ``state``
@@ -138,7 +139,9 @@ def read(path) -> dict:
             "boundary": doc["boundary"],
             "solver": str(doc["solver"]["name"]),
             "tol": float(doc["solver"]["tol"]),
-            "max_iter": int(doc["solver"]["max_iter"]),
+            "max_iter": None
+            if doc["solver"]["max_iter"] is None
+            else int(doc["solver"]["max_iter"]),
             "extrapolate": doc["extrapolate"],
             "iterations": int(doc["diagnostics"]["iterations"]),
             "residual": float(doc["diagnostics"]["residual"]),

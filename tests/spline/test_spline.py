@@ -316,3 +316,20 @@ def test_property_newton_boundaries_on_random_data(n, seed, boundary):
     t, r = smooth_path(n, seed=seed, step=0.2, ratio=4.0)
     s = QuaternionBSpline(t, r, solver="newton", boundary=boundary)
     assert s.residual <= 1e-13 and s.iterations <= 6
+
+
+def test_fixed_point_budget_follows_the_measured_contraction():
+    # Alternating spacings with ratio 120: eq. (14) contracts by ~0.975 per sweep
+    # and needs more than the first 1000 sweeps; the adaptive budget lets it finish.
+    from quatspline.study.robustness import synthetic_path
+
+    t, r = synthetic_path(12, np.radians(1.0), 120.0, 0)
+    s = QuaternionBSpline(t, r, solver="fixed-point")
+    assert s.iterations > 1000 and s.residual <= 1e-13
+    assert len(s.residual_history) == s.iterations + 1
+    newton = QuaternionBSpline(t, r)
+    tq = np.linspace(t[0], t[-1], 101)
+    assert np.max(angle_between(s(tq), newton(tq))) < 1e-11
+    with pytest.raises(ConvergenceError, match="measured contraction 0.97") as info:
+        QuaternionBSpline(t, r, solver="fixed-point", max_iter=1000)
+    assert info.value.iterations == 1000
