@@ -354,6 +354,15 @@ class QuaternionBSpline:
         return self
 
     @property
+    def links(self) -> np.ndarray:
+        """Link vectors ``w_0, ..., w_n`` (n + 1, 3), rad: ``q_c = q_{c-1} exp(w_c)``.
+
+        Free links (Newton's fallback) may be longer than pi; then the
+        control points alone do not define the curve.
+        """
+        return self._links.copy()
+
+    @property
     def control_points(self) -> Rotation:
         """Control rotations ``q_{-1}, ..., q_n`` (n + 2 of them)."""
         return Rotation.from_quat(self._controls)

@@ -1,4 +1,4 @@
-"""Robustness map of the two control-point solvers on synthetic paths."""
+"""Robustness map of eq. (14), the library's Newton and scipy on synthetic paths."""
 
 import numpy as np
 import pytest
@@ -52,28 +52,36 @@ def test_small_steps_converge(solver, ratio):
         assert np.isnan(out["contraction"]) and out["iterations"] <= 5
 
 
-@pytest.mark.parametrize("solver", ["fixed-point", "newton"])
 @pytest.mark.parametrize("step_deg, ratio", [(178, 1), (170, 2), (170, 10)])
-def test_near_half_turn_steps_fail_loudly(solver, step_deg, ratio):
-    # No interpolating curve with control steps below pi is found: both solvers
-    # must say so (ConvergenceError, caught by solve_case), never return a curve.
+def test_near_half_turn_steps(step_deg, ratio):
+    # The shortest-arc eq. (14) finds no curve and must say so (ConvergenceError,
+    # caught by solve_case); Newton with free links fits these (links beyond pi),
+    # checked by evaluating the curve at the data.
     t, r = synthetic_path(12, np.deg2rad(step_deg), ratio, seed=0)
-    out = solve_case(t, r, solver)
+    out = solve_case(t, r, "fixed-point")
     assert out["status"] in ("ConvergenceError", "diverged")
-    if solver == "fixed-point":
-        assert out["contraction"] > 0.95  # not contracting: stalls or moves away
+    assert out["contraction"] > 0.95  # not contracting: stalls or moves away
+    out = solve_case(t, r, "newton")
+    assert out["status"] == "converged" and out["residual_rad"] <= CURVE_TOL
+    assert out["max_link_rad"] > np.pi
+    out = solve_case(t, r, "RotationSpline")
+    assert out["status"] == "converged"
 
 
 def test_table_and_figure(tmp_path):
     df = robustness_table(steps_deg=(5, 178), ratios=(1, 5), n=8, seeds=(0,))
     assert tuple(df.columns) == TABLE_COLUMNS
-    assert len(df) == 2 * 2 * 1 * 2
+    assert len(df) == 2 * 2 * 1 * 3
+    assert set(df.solver) == {"fixed-point", "newton", "RotationSpline"}
     assert set(df.status) <= set(STATUSES) and "wrong-curve" not in set(df.status)
     conv = df[df.status == "converged"]
-    assert np.all(conv.residual_rad <= CURVE_TOL) and np.all(conv.max_link_rad < np.pi)
-    assert df[df.solver == "newton"].contraction.isna().all()
+    assert np.all(conv.residual_rad <= CURVE_TOL)
+    fixed = conv[conv.solver == "fixed-point"]
+    assert np.all(fixed.max_link_rad < np.pi)
+    assert df[df.solver != "fixed-point"].contraction.isna().all()
     small = df[(df.step_deg == 5) & (df.spacing_ratio == 1)]
     assert set(small.status) == {"converged"}
-    assert not (df[df.step_deg == 178].status == "converged").any()
+    assert not (df[(df.step_deg == 178) & (df.solver == "fixed-point")].status == "converged").any()
+    assert (df[(df.step_deg == 178) & (df.solver == "newton")].status == "converged").any()
     files = figure_robustness(df, tmp_path / "robustness")
     assert [p.suffix for p in files] == [".png", ".pdf", ".csv"]

@@ -35,7 +35,7 @@ def lib(*patterns):
 
 
 CORE = ["__init__.py", "_*.py", "basis.py", "boundary.py", "solvers.py", "spline.py",
-        "metrics.py", "errors.py", "continuity.py"]
+        "metrics.py", "errors.py", "continuity.py", "spline_file.py"]
 
 
 def case_table(name):

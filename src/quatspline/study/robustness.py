@@ -1,10 +1,13 @@
-r"""Robustness map: where the fixed-point iteration (eq. 14) and Newton converge.
+r"""Robustness map: where eq. (14), the library's Newton and scipy's RotationSpline fit.
 
 The paper leaves the admissible inputs of eq. (14) open. This module maps
 them on synthetic smooth rotation paths (:func:`synthetic_path`) with a
 growing angle between successive data points (up to near 180 degrees) and a
-growing ratio between neighbouring knot spacings, for both control-point
-solvers with the paper's end conditions. Every case is bounded in time (the
+growing ratio between neighbouring knot spacings, with the paper's end
+conditions, for three methods side by side: ``"fixed-point"`` (the paper's
+eq. 14, shortest-arc links), ``"newton"`` (the library's default: Newton with
+free links that may exceed pi) and ``"RotationSpline"`` (scipy's, for
+reference: its own end conditions). Every case is bounded in time (the
 solvers give up with :class:`~quatspline.ConvergenceError` after at most
 ``max_iter`` iterations, or earlier on a stall or divergence); any other
 exception propagates, as a bug. A converged curve is re-checked by
@@ -19,10 +22,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.colors import ListedColormap
-from scipy.spatial.transform import Rotation
+from scipy.spatial.transform import Rotation, RotationSpline
 
 from quatspline.errors import ConvergenceError
-from quatspline.metrics import successive_angles
+from quatspline.metrics import angle_between
 from quatspline.spline import QuaternionBSpline
 from quatspline.study.plotting import save_figure, style
 from quatspline.study.solver_study import contraction_factor
@@ -52,7 +55,12 @@ TABLE_COLUMNS = (
 )
 #: Max angle (rad) between a converged curve and its data points.
 CURVE_TOL = 1e-12
-_SOLVERS = ("fixed-point", "newton")
+_SOLVERS = ("fixed-point", "newton", "RotationSpline")
+_TITLES = {
+    "fixed-point": "paper eq. (14), shortest arcs",
+    "newton": "library Newton, free links",
+    "RotationSpline": "scipy RotationSpline",
+}
 _CONE = np.deg2rad(45.0)  # half-angle of the cone the step axis wanders on
 _CMAP = ListedColormap(["#f2a7a0", "#f7e3a1", "#a8d8a0"])  # pale: black text stays legible
 _TURN_DEG = (20.0, 40.0)  # range of the axis' azimuth increment per step on the cone
@@ -128,9 +136,10 @@ def solve_case(times, rotations, solver: str, max_iter: int | None = None) -> di
         (for a converged fit the max angle between the curve and the data,
         else the solver's last residual), ``contraction`` (per sweep, from
         :func:`~quatspline.study.solver_study.contraction_factor`;
-        fixed-point only, else NaN), ``max_link_rad`` (largest angle between
-        neighbouring control points of a converged curve, else NaN; pi is the
-        limit of the shortest-arc powers) and ``history`` (residuals, rad).
+        fixed-point only, else NaN), ``max_link_rad`` (longest link vector
+        ``|w_c|`` of a converged curve, else NaN; pi is the limit of the
+        shortest-arc eq. 14, free links may exceed it; NaN for scipy) and
+        ``history`` (residuals, rad).
 
     Notes
     -----
@@ -144,6 +153,19 @@ def solve_case(times, rotations, solver: str, max_iter: int | None = None) -> di
     residual at every step, so it never moves away from the data; its
     max-norm history may still rise, which is not divergence.
     """
+    if solver == "RotationSpline":
+        spline = RotationSpline(times, rotations)
+        with np.errstate(invalid="ignore"):
+            residual = float(np.max(angle_between(spline(times), rotations)))
+        ok = np.isfinite(residual) and residual <= CURVE_TOL
+        return {
+            "status": "converged" if ok else "wrong-curve",
+            "iterations": -1,
+            "residual_rad": residual,
+            "contraction": np.nan,
+            "max_link_rad": np.nan,
+            "history": [],
+        }
     try:
         s = QuaternionBSpline(times, rotations, boundary="paper", solver=solver, max_iter=max_iter)
     except ConvergenceError as err:
@@ -159,7 +181,7 @@ def solve_case(times, rotations, solver: str, max_iter: int | None = None) -> di
         hist = list(s.residual_history)
         status = "converged" if s.residual <= CURVE_TOL else "wrong-curve"
         iterations, residual = s.iterations, s.residual
-        max_link = float(np.max(successive_angles(s.control_points)))
+        max_link = float(np.max(np.linalg.norm(s.links, axis=1)))
     rho = contraction_factor(hist) if solver == "fixed-point" else np.nan
     return {
         "status": status,
@@ -178,12 +200,12 @@ def robustness_table(
     seeds=(0, 1),
     max_iter_fixed: int = 2000,
 ) -> pd.DataFrame:
-    """Outcome of both solvers over a grid of step angles and spacing ratios.
+    """Outcome of the three methods over a grid of step angles and spacing ratios.
 
     Each of ``len(steps_deg) * len(ratios) * len(seeds)`` paths
     (:func:`synthetic_path`) is fitted with ``"fixed-point"`` (at most
-    ``max_iter_fixed`` sweeps) and ``"newton"`` (default step limit), paper
-    end conditions. The defaults (n = 12, two seeds) keep the run under
+    ``max_iter_fixed`` sweeps), ``"newton"`` (default step limit), paper
+    end conditions, and scipy's ``"RotationSpline"``. The defaults (n = 12, two seeds) keep the run under
     about 20 s: a failing fixed-point case costs the solver's 100-sweep stall
     window. The converged region does not depend on ``n`` (checked for
     n = 10, 20, 40), since the path's per-step shape does not.
@@ -219,7 +241,7 @@ def robustness_table(
 
 
 def figure_robustness(df: pd.DataFrame, stem):
-    """Two heat maps (fixed-point, Newton): fraction of seeds converged.
+    """Three heat maps (eq. 14, library Newton, scipy): fraction of seeds fitted.
 
     Rows: spacing ratio; columns: step angle (deg). Each cell is annotated
     with the converged fraction, the median iterations ``k`` of the
@@ -230,7 +252,7 @@ def figure_robustness(df: pd.DataFrame, stem):
     steps = sorted(df["step_deg"].unique())
     ratios = sorted(df["spacing_ratio"].unique())
     with style():
-        fig, axes = plt.subplots(1, 2, figsize=(12.5, 4.6), layout="constrained", sharey=True)
+        fig, axes = plt.subplots(1, 3, figsize=(17.0, 4.6), layout="constrained", sharey=True)
         for ax, solver in zip(axes, _SOLVERS, strict=True):
             d = df[df["solver"] == solver]
             conv = (
@@ -260,7 +282,7 @@ def figure_robustness(df: pd.DataFrame, stem):
             ax.set_xticks(range(len(steps)), [f"{s:g}" for s in steps])
             ax.set_yticks(range(len(ratios)), [f"{r:g}" for r in ratios])
             ax.set_xlabel("angle between successive data points [deg]")
-            ax.set_title(f"{solver}: fraction converged")
+            ax.set_title(f"{_TITLES[solver]}: fraction fitted")
             ax.grid(False)
         axes[0].set_ylabel("knot spacing ratio max h / min h")
         fig.colorbar(im, ax=axes, label="fraction of seeds converged", shrink=0.9)
