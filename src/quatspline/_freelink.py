@@ -169,9 +169,7 @@ class _System:
         """Parts (start (3,), e (n+1, 3), r (n, 3), end (3,)) of the residual."""
         m = _quat.mul(_quat.exp(w, -1.0), _quat.mul(_quat.conj(q[:-1]), q[1:]))
         e = _quat.log(m)
-        p = _quat.mul(
-            _quat.mul(q[:-2], _quat.exp(w[:-1], self.a)), _quat.exp(w[1:], self.b)
-        )
+        p = _quat.mul(_quat.mul(q[:-2], _quat.exp(w[:-1], self.a)), _quat.exp(w[1:], self.b))
         r = _quat.log(_quat.mul(_quat.conj(data), p))
         rs = self._end_residual(self.start, q, w)
         re = self._end_residual(self.end, q, w)

@@ -35,7 +35,9 @@ def _raw(state, quat):
 def _probe() -> bool:
     try:
         single, many = _templates()
-        if set(single) != {"_xp", "_single", "_backend", "_quat"} or single["_quat"].shape != (1, 4):
+        if set(single) != {"_xp", "_single", "_backend", "_quat"}:
+            return False
+        if single["_quat"].shape != (1, 4):
             return False
         q = np.array([0.36, -0.48, 0.0, 0.8])
         a, b = _raw(single, q[None].copy()), Rotation.from_quat(q)

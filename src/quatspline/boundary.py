@@ -88,7 +88,6 @@ class EndCondition:
         nseg = self.h.size
         return rel if self.side == "start" else nseg - 1 - rel
 
-
     @property
     def link_width(self) -> int:
         """Number of links ``w_c`` in the window of a derivative condition."""

@@ -148,9 +148,7 @@ def fixed_point(data, a, b, start, end, tol, max_iter=None):
         history.append(res)
         _check_links(links, sweep, history)
         # No new minimum in a whole window: the iteration does not contract.
-        if sweep > _STALL_WINDOW and min(history[-_STALL_WINDOW:]) >= min(
-            history[:-_STALL_WINDOW]
-        ):
+        if sweep > _STALL_WINDOW and min(history[-_STALL_WINDOW:]) >= min(history[:-_STALL_WINDOW]):
             raise ConvergenceError(
                 f"fixed-point iteration (eq. 14) stalled: no progress in {_STALL_WINDOW} "
                 f"sweeps, residual {res:.3g} rad after {sweep} sweeps; solver='newton' "
@@ -171,9 +169,7 @@ def fixed_point(data, a, b, start, end, tol, max_iter=None):
                 history=history,
             )
     rho = contraction(history)
-    hint = (
-        f"; measured contraction {rho:.6f} per sweep" if np.isfinite(rho) else ""
-    )
+    hint = f"; measured contraction {rho:.6f} per sweep" if np.isfinite(rho) else ""
     raise ConvergenceError(
         f"fixed-point iteration (eq. 14) did not reach tol={tol:g} rad in {sweep} sweeps; "
         f"residual {history[-1]:.3g} rad{hint}; solver='newton' solves the same equations",

@@ -46,9 +46,7 @@ _DEFAULT_MAX_ITER = {"fixed-point": None, "newton": 50}  # None: adaptive sweep 
 _FRAMES = ("body", "space")
 _CHUNK = 4096  # query points per block of the reference kernel
 _SMALL_BATCH = 8  # up to this many query times: the Python-float path, point by point
-_TOO_FAR = (
-    "query time too far beyond the data range: the extrapolated end polynomials overflow"
-)
+_TOO_FAR = "query time too far beyond the data range: the extrapolated end polynomials overflow"
 #: Max angle (rad) between an accepted curve and its data (or 10 tol if larger).
 CURVE_TOL = 1e-12
 # Data steps (rad) above which the shortest-arc Newton is not tried: its links
@@ -113,24 +111,32 @@ class QuaternionBSpline:
     The curve is Kim-Kim-Shin's cumulative B-spline quaternion curve as used by
     Houdek, Verlinden and Hajžman for vehicle kinematics:
 
-    .. math:: Q(t) = q_{i-1} \prod_{m=1}^{3} \exp\big(\tilde B_{i-1+m}(t)\,
-              \log(q_{i-2+m}^{-1} q_{i-1+m})\big), \qquad T_i \le t \le T_{i+1},
+    .. math:: Q(t) = q_{i-1} \prod_{m=1}^{3} \exp\big(\tilde B_{i-1+m}(t)\, w_{i-1+m}\big),
+              \qquad T_i \le t \le T_{i+1},
 
     with control points :math:`q_{-1}, \dots, q_n` (``n + 2`` of them for ``n``
-    data points) and :math:`\tilde B_j` the cumulative order-4 B-spline of
-    control point ``j`` (support :math:`[T_{j-2}, T_{j+2}]`). The knot vector
-    is the data times, extended by three knots at each end (``knot_extension``).
-    Powers are ``q**s = exp(s log q)`` on the shortest arc, so data given as
-    ``q`` or ``-q`` yield the same curve. For uniform times the interpolation
+    data points), links :math:`w_c` with :math:`q_c = q_{c-1} \exp(w_c)` and
+    :math:`\tilde B_j` the cumulative order-4 B-spline of control point ``j``
+    (support :math:`[T_{j-2}, T_{j+2}]`). The knot vector is the data times,
+    extended by three knots at each end (``knot_extension``). The data steps
+    are taken on the shortest arc, as scipy's RotationSpline does, so data
+    given as ``q`` or ``-q`` yield the same curve. In the paper (and the
+    ``"fixed-point"`` solver) every link is the shortest arc
+    :math:`\log(q_{c-1}^{-1} q_c)`, ``|w_c| <= pi``; the formula holds for any
+    link vector, and where the curve needs links beyond pi (large data steps,
+    large knot-spacing ratios, random rotations) the Newton solver keeps them
+    as free vectors (:attr:`links`). For uniform times the interpolation
     conditions reduce to the paper's eq. (12), weights 5/6 and 1/6.
 
     Parameters
     ----------
     times : array_like, shape (n,)
-        Strictly increasing data times (any unit; travel in mm in this project).
+        Strictly increasing data times (any unit; travel in mm in this
+        project), copied. Spacings must be normal floats; scaling or shifting
+        the times does not change whether a fit succeeds.
     rotations : scipy.spatial.transform.Rotation or array_like, shape (n, 4)
-        Data rotations; arrays are scalar-last quaternions (x, y, z, w) and are
-        normalised, like scipy.
+        Data rotations; arrays are quaternions, scalar-last ``(x, y, z, w)``
+        unless ``scalar_first``, and are normalised, like scipy.
     boundary : {"paper", "natural", "clamped", "not-a-knot"}
         End conditions. ``"paper"``: eq. (17) and (19),
         ``q_{-1} = Q_0 (Q_0^-1 Q_1)^-1``, ``q_n = Q_{n-1} (Q_{n-2}^-1 Q_{n-1})``;
@@ -138,43 +144,68 @@ class QuaternionBSpline:
         the paper's eq. 16 aims at); ``"clamped"``: angular velocities
         ``start_rate``, ``end_rate`` at the ends; ``"not-a-knot"``: angular
         jerk continuous at ``T_1`` and ``T_{n-2}`` (n >= 4).
-    solver : {"fixed-point", "newton"}
-        ``"fixed-point"``: the paper's eq. (14), Gauss-Seidel sweeps from
-        ``q_i = Q_i`` (``boundary="paper"`` only). ``"newton"``: Newton's method
-        on the Lie algebra with a banded solve per step (all boundaries).
+    solver : {"newton", "fixed-point"}
+        ``"newton"`` (default, every boundary): Newton's method on the Lie
+        algebra with a banded solve per step and shortest-arc links; where it
+        gives up (a link nears pi, or no step decreases the residual), Newton
+        with free links (:mod:`quatspline._freelink`: line search, then path
+        following from geodesically scaled data, and for not-a-knot and
+        clamped ends from the natural solution). ``"fixed-point"``: the
+        paper's eq. (14), Gauss-Seidel sweeps from ``q_i = Q_i``
+        (``boundary="paper"`` only), with a sweep budget from the measured
+        contraction.
     start_rate, end_rate : array_like, shape (3,), optional
         Body-frame angular velocities (rad per unit of t) at ``T_0`` and
         ``T_{n-1}``, required with ``boundary="clamped"`` and only then.
     tol : float
-        Convergence tolerance in rad: the solve stops when every equation's
-        residual (interpolation angle, scaled end condition) is below it.
+        Convergence tolerance: the solve stops when the interpolation angles
+        (rad) and the end-condition residuals (in units of the end spacing,
+        relative to the size of their terms: scale-free) are all below it.
+        A curve that interpolates to ``tol`` is not refused when its end
+        residual stalls at the rounding floor (below 100 tol).
     max_iter : int, optional
-        Sweeps (fixed-point, default 1000) or steps (Newton, default 50).
+        Newton steps (default 50, per stage) or fixed-point sweeps (default:
+        adaptive, 1000 and then as many as the measured contraction needs).
     extrapolate : bool
         Evaluate beyond ``[T_0, T_{n-1}]`` by continuing the end segments'
-        polynomials. If False (default), such query times raise ValueError.
+        polynomials. If False (default), such query times raise ValueError;
+        so do query times so far out that the polynomials overflow.
     knot_extension : {"repeat", "mirror"}
         How the three knots beyond each end are placed
         (:func:`quatspline.basis.extend_knots`); "repeat" repeats the end
         spacing.
+    scalar_first : bool
+        For array ``rotations`` only, as scipy's ``Rotation.from_quat``:
+        True reads ``(w, x, y, z)``. To check a table's convention, look at
+        a near-identity data rotation (e.g. the design position): its
+        ``|w| ~ 1`` sits in the last column for scalar-last data and in the
+        first for scalar-first.
 
     Attributes
     ----------
     times : ndarray (n,)
+        Read-only copy of the data times.
     knots : ndarray (n + 6,)
         ``T_{-3}, ..., T_{n+2}``.
     control_points : Rotation, length n + 2
-        ``q_{-1}, ..., q_n``, signs made continuous.
+        ``q_{-1}, ..., q_n``.
+    links : ndarray (n + 1, 3)
+        ``w_0, ..., w_n`` (rad); may exceed pi.
     iterations : int
-        Fixed-point sweeps or Newton steps taken.
+        Fixed-point sweeps or Newton steps taken (over all stages).
     residual_history : list of float
-        Max residual (rad) after each iteration, index 0 the initial guess.
+        Convergence measure after each iteration, index 0 the initial guess
+        (rad; fixed point: the max interpolation angle).
     residual : float
         Max angle (rad) between the evaluated curve ``s(T_i)`` and ``Q_i``.
     converged : bool
-        True: a solver that does not reach ``tol`` raises
-        :class:`~quatspline.ConvergenceError` (with its iterations, residual
-        and history) instead of returning a curve.
+        True: a solver that does not reach ``tol``, or a curve that misses the
+        data by more than ``max(10 tol, 1e-12)`` rad when evaluated, raises
+        :class:`~quatspline.ConvergenceError` (with its iterations, residual,
+        history and what to try) instead of returning a curve.
+    metadata : dict
+        Free-form information stored by :meth:`save` and restored by
+        :meth:`load` (empty for a new fit).
 
     Notes
     -----
@@ -183,6 +214,8 @@ class QuaternionBSpline:
     :math:`\dot R = R [\omega]_\times`; ``frame="space"`` gives
     :math:`R\omega`. Order 2 is the time derivative of that vector in the same
     frame (angular acceleration), order 3 the second derivative (jerk).
+    A single query time, or up to 8, takes a path on Python floats (the
+    same formulas; a simulation's per-step look-up).
 
     Examples
     --------

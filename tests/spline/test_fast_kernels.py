@@ -151,6 +151,7 @@ def test_newton_history_matches_a_reference_newton_step():
     dx = solve_banded((band, band), ab[band:], -f)
     q1 = _quat.mul(q0, _quat.exp(dx.reshape(-1, 3)))
     f1 = _residual_vector(q1, data, a, b, start, end)
+
     # History: the largest equation residual (3-vector norm, rad; paper ends are angles).
     def measure(v):
         return np.max(np.linalg.norm(v.reshape(-1, 3), axis=1))

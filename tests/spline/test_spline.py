@@ -213,8 +213,13 @@ def test_step_limit_raises_convergence_error(path):
     t, r = path
     with pytest.raises(ConvergenceError) as info:
         QuaternionBSpline(
-            t, r, solver="newton", boundary="clamped", start_rate=[0.3, -0.1, 0.2],
-            end_rate=[-0.2, 0.0, 0.4], max_iter=2,
+            t,
+            r,
+            solver="newton",
+            boundary="clamped",
+            start_rate=[0.3, -0.1, 0.2],
+            end_rate=[-0.2, 0.0, 0.4],
+            max_iter=2,
         )
     assert info.value.iterations >= 1 and info.value.residual > 1e-12
     assert len(info.value.history) == info.value.iterations + 1

@@ -31,6 +31,8 @@ def _log_bottom(ax):
     # A fixed lower limit: autoscaling to round-off-level values (zeros at data
     # points) would move the axis with the last bits of the arithmetic.
     ax.set_ylim(bottom=_FLOOR / 2)
+
+
 _BOUNDARIES = ("paper", "natural", "clamped", "not-a-knot")
 
 
