@@ -31,8 +31,9 @@ def cross3(a, b):
     ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
     bx, by, bz = b[..., 0], b[..., 1], b[..., 2]
     # Written into one buffer: np.stack costs more than the products for small batches.
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
-    out[..., 0] = ay * bz - az * by
+    x = ay * bz - az * by
+    out = np.empty(x.shape + (3,), dtype=x.dtype)
+    out[..., 0] = x
     out[..., 1] = az * bx - ax * bz
     out[..., 2] = ax * by - ay * bx
     return out

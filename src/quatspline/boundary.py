@@ -165,11 +165,11 @@ class EndCondition:
         """
         links = np.real(links)
         theta = np.sqrt(_quat.dot3(links, links))
-        values, h_ref = self._derivatives(links)
         total = 0.0
         if self.kind == "clamped":
-            total += float(np.sqrt(np.sum(self.target**2))) * h_ref
-        for beta, off, order, _ in values:
+            total += float(np.sqrt(np.sum(self.target**2))) * self._h_ref
+        for beta, off, order in self._points:
+            beta = beta[:, 0]
             th = theta[off : off + 3]
             s = [float(np.sum(np.abs(beta[k]) * th)) for k in range(1, order + 1)]
             scale = s[0]
