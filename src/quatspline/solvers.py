@@ -243,6 +243,10 @@ def _end_rows(cond: EndCondition, window):
     with basis weights whose value and first two derivatives vanish there.
     """
     w, deps = cond.width, cond.depends
+    if cond.kind == "paper":
+        # d log(T^-1 q exp(x)) = J_r^-1(r) x: analytic, no complex step needed.
+        res = cond.residual(window[None])[0]
+        return _quat.right_jacobian_inv(res)[:, None, :]
     shape = (deps.size, 3, w, 4)
     stepped = _quat.mul(np.broadcast_to(window.astype(complex), shape), _step_factors(w, deps))
     jac = np.imag(cond.residual(stepped)) / _COMPLEX_STEP  # (deps, 3 dirs, 3 comps)

@@ -90,7 +90,7 @@ def _solve_newton(data, a, b, start, end, tol, max_iter):
         via = tuple(EndCondition("natural", c.side, c.coeffs, c.h) for c in (start, end))
     fl = _freelink.solve(data, a, b, ends, tol, max_iter, via=via)
     # One history: the first stage's from its initial guess, then each further step.
-    history = list(first.history) + list(fl.history[1:])
+    history = list(first.history) + list(fl.history[1:] if first.history else fl.history)
     iterations = (first.iterations or 0) + fl.iterations
     if not fl.converged:
         raise ConvergenceError(

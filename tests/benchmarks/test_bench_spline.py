@@ -18,9 +18,14 @@ same run; ``extra_info`` records ``kind``, ``method`` and ``n``:
   API);
 * ``angular_velocity``: body-frame angular velocity, ``s(t, 1)`` against
   ``RotationSpline(t, 1)``;
-* ``fit``: construction from ``n`` data rotations -- Newton and the paper's
-  fixed-point iteration (n <= 1000: it takes about 5 s at n = 1000) against
-  the ``RotationSpline`` constructor.
+* ``fit``: construction from ``n`` data rotations -- Newton with each of the
+  four end conditions and the paper's fixed-point iteration (n <= 1000)
+  against the ``RotationSpline`` constructor;
+* ``fit_random``: the same on random rotations (steps up to 180 degrees, the
+  free-link path);
+* ``point_rotation``, ``point_rate``: one call with a single query time
+  (``n=1``, a float) or a batch of 4, on a 33-point table -- what a
+  simulation calls once per wheel per step.
 
 Data everywhere: ``cases.smooth_path`` (a smooth rotation path, 0.15 rad
 between neighbours, non-uniform knot spacings up to a ratio of 3). No timing
@@ -30,7 +35,7 @@ is asserted.
 import numpy as np
 import pytest
 from cases import smooth_path
-from scipy.spatial.transform import RotationSpline, Slerp
+from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
 from quatspline import QuaternionBSpline
 
@@ -109,23 +114,68 @@ def test_angular_velocity(benchmark, rate, queries, method, n):
     assert out.shape == (n, 3)
 
 
+BOUNDARIES = ["paper", "natural", "clamped", "not-a-knot"]
 FIT_CASES = [
-    *((m, n) for n in N_FIT for m in ("QuaternionBSpline newton", REFERENCE)),
+    *((f"QuaternionBSpline newton {b}", n) for n in N_FIT for b in BOUNDARIES),
+    *((REFERENCE, n) for n in N_FIT),
     *(("QuaternionBSpline fixed-point", n) for n in N_FIT_FIXED_POINT),
 ]
+
+
+def _fitter(method, t, r):
+    if method == REFERENCE:
+        return lambda: RotationSpline(t, r)
+    parts = method.split()
+    solver, boundary = parts[1], parts[2] if len(parts) > 2 else "paper"
+    kw = {}
+    if boundary == "clamped":
+        # The curve's own end rates (from a natural fit): a realistic clamped table.
+        s = QuaternionBSpline(t, r, boundary="natural")
+        kw = {"start_rate": s(t[0], 1), "end_rate": s(t[-1], 1)}
+    return lambda: QuaternionBSpline(t, r, boundary=boundary, solver=solver, **kw)
 
 
 @pytest.mark.parametrize("method,n", FIT_CASES)
 def test_fit(benchmark, method, n):
     t, r = smooth_path(n)
-    if method == REFERENCE:
-        fit = lambda: RotationSpline(t, r)  # noqa: E731
-    else:
-        solver = method.split()[-1]
-        fit = lambda: QuaternionBSpline(t, r, solver=solver)  # noqa: E731
+    fit = _fitter(method, t, r)
     _label(benchmark, "fit", method, n)
     if method.endswith("fixed-point") and n >= 1000:
-        benchmark.pedantic(fit, rounds=3, iterations=1)  # about 5 s per fit
+        benchmark.pedantic(fit, rounds=3, iterations=1)
     else:
         fit()
         benchmark(fit)
+
+
+N_RANDOM = [10, 50]
+
+
+@pytest.mark.parametrize("n", N_RANDOM)
+@pytest.mark.parametrize("method", ["QuaternionBSpline newton natural", REFERENCE])
+def test_fit_random_rotations(benchmark, method, n):
+    # Random rotations (data steps up to 180 deg): the free-link path.
+    r = Rotation.random(n, random_state=1)
+    t = np.arange(float(n))
+    fit = _fitter(method, t, r)
+    _label(benchmark, "fit_random", method, n)
+    fit()
+    benchmark(fit)
+
+
+@pytest.fixture(scope="module")
+def table_splines():
+    t, r = smooth_path(33)
+    return t, {"QuaternionBSpline": QuaternionBSpline(t, r), REFERENCE: RotationSpline(t, r)}
+
+
+@pytest.mark.parametrize("n", [1, 4])
+@pytest.mark.parametrize("order", [0, 1])
+@pytest.mark.parametrize("method", ["QuaternionBSpline", REFERENCE])
+def test_point_query(benchmark, table_splines, method, order, n):
+    # A simulation's look-up: one query time per call (a float), or a batch of 4.
+    t, splines = table_splines
+    f = splines[method]
+    tq = 0.37 * t[-1] if n == 1 else np.array([0.1, 0.37, 0.62, 0.9]) * t[-1]
+    f(tq, order)
+    _label(benchmark, "point_rotation" if order == 0 else "point_rate", method, n)
+    benchmark(f, tq, order)

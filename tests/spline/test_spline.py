@@ -338,3 +338,40 @@ def test_fixed_point_budget_follows_the_measured_contraction():
     with pytest.raises(ConvergenceError, match="measured contraction 0.97") as info:
         QuaternionBSpline(t, r, solver="fixed-point", max_iter=1000)
     assert info.value.iterations == 1000
+
+
+RANDOM_CASES = [(b, n) for b in ("paper", "natural", "clamped", "not-a-knot") for n in (4, 10)]
+
+
+@pytest.mark.parametrize("boundary,n", RANDOM_CASES)
+def test_random_rotations_fit_with_free_links(boundary, n):
+    # scipy fits any rotations; so does the library (links beyond pi where needed).
+    kw = (
+        {"start_rate": [0.1, 0.0, 0.0], "end_rate": [0.0, 0.1, 0.0]}
+        if boundary == "clamped"
+        else {}
+    )
+    for seed in range(3):
+        r = Rotation.random(n, random_state=seed)
+        t = np.arange(float(n))
+        s = QuaternionBSpline(t, r, boundary=boundary, **kw)
+        assert np.max(angle_between(s(t), r)) <= 1e-12  # verified by evaluation
+        assert s.converged and len(s.residual_history) == s.iterations + 1
+        # the end conditions hold as well
+        if boundary == "natural":
+            assert np.max(np.abs(s(t[[0, -1]], 2))) <= 1e-10
+        if boundary == "clamped":
+            np.testing.assert_allclose(s(t[0], 1), kw["start_rate"], atol=1e-11)
+            np.testing.assert_allclose(s(t[-1], 1), kw["end_rate"], atol=1e-11)
+
+
+def test_suspension_like_data_keeps_the_shortest_arc_curve(path):
+    # Smooth small-step data: the shortest-arc Newton converges in a few steps and
+    # its links equal the shortest arcs of its controls (no free links needed).
+    t, r = path
+    for boundary in ("paper", "natural", "not-a-knot"):
+        s = QuaternionBSpline(t, r, boundary=boundary)
+        assert s.iterations <= 4
+        q = s.control_points
+        shortest = (q[:-1].inv() * q[1:]).as_rotvec()
+        np.testing.assert_allclose(s.links, shortest, atol=1e-15)

@@ -26,6 +26,9 @@ GROUPS = {
     "evaluate": "query times",
     "angular_velocity": "query times",
     "fit": "data points",
+    "fit_random": "data points",
+    "point_rotation": "query times per call",
+    "point_rate": "query times per call",
 }
 COLUMNS = ["group", "method", "n", "median_s", "min_s", "rounds", "ratio_vs_scipy"]
 # One colour per method across the panels (style's colour cycle, in this order).
