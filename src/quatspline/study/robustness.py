@@ -275,7 +275,7 @@ def figure_robustness(df: pd.DataFrame, stem):
             for i in range(len(ratios)):
                 for j in range(len(steps)):
                     text = f"{conv.iat[i, j]:.2f}"
-                    if np.isfinite(its.iat[i, j]):
+                    if np.isfinite(its.iat[i, j]) and its.iat[i, j] >= 0:  # scipy: no count
                         text += f"\nk={its.iat[i, j]:.0f}"
                     if solver == "fixed-point" and np.isfinite(rho.iat[i, j]):
                         text += f"\n\u03c1={rho.iat[i, j]:.2f}"
@@ -286,5 +286,5 @@ def figure_robustness(df: pd.DataFrame, stem):
             ax.set_title(f"{_TITLES[solver]}: fraction fitted")
             ax.grid(False)
         axes[0].set_ylabel("knot spacing ratio max h / min h")
-        fig.colorbar(im, ax=axes, label="fraction of seeds converged", shrink=0.9)
+        fig.colorbar(im, ax=axes, label="fraction of seeds fitted", shrink=0.9)
         return save_figure(fig, stem, df)
