@@ -283,7 +283,7 @@ def boundary_homotopy(data, a, b, first, second, guess, tol, max_iter, history):
     """
     q, w = guess
     mu, dmu = 0.0, 0.25
-    used, budget = 0, 4 * max_iter
+    used, budget = 0, 10 * max_iter
     while mu < 1.0:
         if used > budget:
             return q, w, False, f"more than {budget} corrector steps"
@@ -405,7 +405,7 @@ def solve(data, a, b, ends, tol, max_iter, via=None):
 def _continuation(data, a, b, ends, tol, max_iter, history):
     lam, dlam = 0.0, 0.25
     q = w = None
-    corrector_budget = 4 * max_iter
+    corrector_budget = 10 * max_iter
     used = 0
     while lam < 1.0:
         if used > corrector_budget:
