@@ -20,7 +20,11 @@ with open(sm.log[0], "w") as sys.stderr:
         ),
         "Robustness of the solvers": (
             "Synthetic smooth paths (wandering axis) with growing angle between successive data "
-            "points and growing knot-spacing ratio; per case results/robustness.csv.",
+            "points and growing knot-spacing ratio; per case results/robustness.csv. "
+            "`fixed-point` is the paper's eq. (14) with shortest-arc links, `newton` the "
+            "library's default (free links, which may exceed pi), `RotationSpline` scipy's "
+            "spline on the same data; a fit counts when the curve evaluated at the data is "
+            "within 1e-12 rad.",
             sm.input.robustness,
         ),
     }
