@@ -243,7 +243,7 @@ def report(
             extra[title] = (intro + "\n\n" + convergence_statement(table), table)
         if "status" in table and "step_deg" in table:
             extra[title] = (
-                intro + " Fraction of seeds fitted (1 = all):",
+                intro + " Fraction of seeds that converged (1 = all):",
                 robustness_pivot(table),
             )
     peers = summary[
