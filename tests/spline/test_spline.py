@@ -213,8 +213,13 @@ def test_step_limit_raises_convergence_error(path):
     t, r = path
     with pytest.raises(ConvergenceError) as info:
         QuaternionBSpline(
-            t, r, solver="newton", boundary="clamped", start_rate=[0.3, -0.1, 0.2],
-            end_rate=[-0.2, 0.0, 0.4], max_iter=2,
+            t,
+            r,
+            solver="newton",
+            boundary="clamped",
+            start_rate=[0.3, -0.1, 0.2],
+            end_rate=[-0.2, 0.0, 0.4],
+            max_iter=2,
         )
     assert info.value.iterations >= 1 and info.value.residual > 1e-12
     assert len(info.value.history) == info.value.iterations + 1
@@ -316,3 +321,57 @@ def test_property_newton_boundaries_on_random_data(n, seed, boundary):
     t, r = smooth_path(n, seed=seed, step=0.2, ratio=4.0)
     s = QuaternionBSpline(t, r, solver="newton", boundary=boundary)
     assert s.residual <= 1e-13 and s.iterations <= 6
+
+
+def test_fixed_point_budget_follows_the_measured_contraction():
+    # Alternating spacings with ratio 120: eq. (14) contracts by ~0.975 per sweep
+    # and needs more than the first 1000 sweeps; the adaptive budget lets it finish.
+    from quatspline.study.robustness import synthetic_path
+
+    t, r = synthetic_path(12, np.radians(1.0), 120.0, 0)
+    s = QuaternionBSpline(t, r, solver="fixed-point")
+    assert s.iterations > 1000 and s.residual <= 1e-13
+    assert len(s.residual_history) == s.iterations + 1
+    newton = QuaternionBSpline(t, r)
+    tq = np.linspace(t[0], t[-1], 101)
+    assert np.max(angle_between(s(tq), newton(tq))) < 1e-11
+    with pytest.raises(ConvergenceError, match="measured contraction 0.97") as info:
+        QuaternionBSpline(t, r, solver="fixed-point", max_iter=1000)
+    assert info.value.iterations == 1000
+
+
+RANDOM_CASES = [(b, n) for b in ("paper", "natural", "clamped", "not-a-knot") for n in (4, 10)]
+
+
+@pytest.mark.parametrize("boundary,n", RANDOM_CASES)
+def test_random_rotations_fit_with_free_links(boundary, n):
+    # scipy fits any rotations; so does the library (links beyond pi where needed).
+    kw = (
+        {"start_rate": [0.1, 0.0, 0.0], "end_rate": [0.0, 0.1, 0.0]}
+        if boundary == "clamped"
+        else {}
+    )
+    for seed in range(3):
+        r = Rotation.random(n, random_state=seed)
+        t = np.arange(float(n))
+        s = QuaternionBSpline(t, r, boundary=boundary, **kw)
+        assert np.max(angle_between(s(t), r)) <= 1e-12  # verified by evaluation
+        assert s.converged and len(s.residual_history) == s.iterations + 1
+        # the end conditions hold as well
+        if boundary == "natural":
+            assert np.max(np.abs(s(t[[0, -1]], 2))) <= 1e-10
+        if boundary == "clamped":
+            np.testing.assert_allclose(s(t[0], 1), kw["start_rate"], atol=1e-11)
+            np.testing.assert_allclose(s(t[-1], 1), kw["end_rate"], atol=1e-11)
+
+
+def test_suspension_like_data_keeps_the_shortest_arc_curve(path):
+    # Smooth small-step data: the shortest-arc Newton converges in a few steps and
+    # its links equal the shortest arcs of its controls (no free links needed).
+    t, r = path
+    for boundary in ("paper", "natural", "not-a-knot"):
+        s = QuaternionBSpline(t, r, boundary=boundary)
+        assert s.iterations <= 4
+        q = s.control_points
+        shortest = (q[:-1].inv() * q[1:]).as_rotvec()
+        np.testing.assert_allclose(s.links, shortest, atol=1e-15)
