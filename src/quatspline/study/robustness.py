@@ -290,7 +290,8 @@ def figure_robustness(df: pd.DataFrame, stem):
         fig.supxlabel(
             "In each cell: the fraction of seeds fitted (interpolating to 1e-12 rad); "
             "k = median iterations of the fitted seeds; \u03c1 = median contraction factor of "
-            "the residual per fixed-point sweep (\u03c1 < 1 converges, \u03c1 > 1 moves away from the data).",
+            "the residual per fixed-point sweep (\u03c1 < 1 converges, \u03c1 > 1 moves away "
+            "from the data).",
             fontsize=8,
         )
         return save_figure(fig, stem, df)
