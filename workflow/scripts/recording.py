@@ -12,4 +12,6 @@ with open(sm.log[0], "w") as sys.stderr:
         sm.input.errors,
         sm.output[0],
         f"quatspline {sm.wildcards.geometry} n={sm.wildcards.n}",
+        datapoints_csv=sm.input.datapoints,
+        paper_method=sm.params.paper_method,
     )

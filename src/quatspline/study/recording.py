@@ -3,17 +3,33 @@
 One ``.rrd`` per (geometry, n): on the integer timeline ``travel_um`` (travel in
 micrometres; rerun sequence timelines are integers) it holds
 
-* ``world/linkage/*``: the chassis pivots, both wishbones, the tie rod and the
-  upright as 3D lines, and the wheel centre (vehicle frame, mm);
+* ``world/linkage``: the linkage as labelled 3D polylines, drawn generically
+  from the model's ``LINKAGE`` (label, hardpoint names) and ``CHASSIS_POINTS``
+  class attributes and ``model.pose(travel).points`` (vehicle frame x forward,
+  y left, z up, mm); ``world/linkage/wheel_center``; ``world/scale``: a
+  100 mm scale bar;
 * ``world/upright/exact`` and ``world/upright/interpolated``: the exact and the
   paper method's upright orientation as transforms at the wheel centre (the
   interpolated one drawn 150 mm ahead in x, side by side), each with a triad
-  of 80 mm axes;
+  of 80 mm axes and a label;
+* ``magnified/``: the same two frames at one origin, the interpolated one's
+  error rotation magnified by a stated power of ten ``K`` (the orientation
+  ``R_exact Exp(K Log(R_exact^T R_interp))``), and ``magnified/error_axis``, the
+  space-frame error rotation vector times ``K`` (80 mm per magnified rad);
 * ``log10_theta_e/{boundary}``: log10 of theta_e of each end condition
-  (nonuniform knots, Newton) as time series;
+  (nonuniform knots, Newton) as time series; ``log10_theta_e/look_up_points``
+  marks the table's points;
+* ``description``: a markdown text panel (theta_e, end conditions, geometry, n);
 
-with a default blueprint (3D view beside the time series). Quaternions are
-scalar-last, as rerun's ``Quaternion(xyzw=...)``.
+with a default blueprint: the 3D view, the time series over the whole travel
+(an absolute visible range, not a window around the cursor), the magnified
+view and the text. Quaternions are scalar-last, as rerun's
+``Quaternion(xyzw=...)``.
+
+rerun 0.41 recordings cannot place the time cursor (its time-panel blueprint
+has no such field); the blueprint pauses playback so the viewer opens at the
+start of travel instead of following to its end. Move the cursor to mid-travel
+by clicking the time panel or the time series.
 """
 
 from __future__ import annotations
@@ -24,125 +40,340 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy.spatial.transform import Rotation
 
-__all__ = ["TIMELINE", "write_recording"]
+__all__ = ["TIMELINE", "magnification", "read_orientations", "write_recording"]
 
 TIMELINE = "travel_um"
 _SIDE_BY_SIDE = np.array([150.0, 0.0, 0.0])  # mm offset of the interpolated frame
 _AXIS_MM = 80.0
+_SCALE_MM = 100.0
+_LOG_FLOOR = -16.0  # log10 of theta_e below double round-off is drawn at the floor
+_MAGNIFIED_MAX_RAD = 0.35  # K brings the largest error to at most ~20 degrees
 _COLORS = {
     "paper": [31, 119, 180],
     "natural": [214, 39, 40],
     "clamped": [44, 160, 44],
     "not-a-knot": [255, 127, 14],
 }
+# Dark, saturated colours: rerun draws a label's text in its item's colour on a
+# light plate, so these stay legible.
+_LINK_COLORS = [[25, 60, 140], [150, 30, 30], [20, 105, 45], [95, 40, 130], [120, 80, 10]]
+_PIVOT_COLOR = [60, 60, 60]
+_TRIAD_COLORS = [[220, 0, 0], [0, 160, 0], [0, 0, 230]]
+_END_CONDITIONS = {
+    "paper": "the paper's end conditions (eq. 17/19)",
+    "natural": "zero angular acceleration at both ends",
+    "clamped": "the exact body-frame angular velocity prescribed at both ends",
+    "not-a-knot": "continuous angular jerk at the second and last-but-one points",
+}
 
 
-def _blueprint():
+def magnification(max_angle_rad: float) -> float:
+    """Power of ten ``K`` with ``K * max_angle_rad <= 0.35`` rad (about 20 deg), at least 1."""
+    if not np.isfinite(max_angle_rad) or max_angle_rad <= 0.0:
+        return 1.0
+    return float(10.0 ** max(0, int(np.floor(np.log10(_MAGNIFIED_MAX_RAD / max_angle_rad)))))
+
+
+def _check(model, travel, interpolated_quat, errors):
+    for attr in ("LINKAGE", "CHASSIS_POINTS"):
+        if not hasattr(model, attr):
+            raise ValueError(f"model {type(model).__name__} has no {attr} to draw the linkage from")
+    travel = np.asarray(travel, dtype=float)
+    if travel.ndim != 1 or travel.size < 2 or np.any(np.diff(travel) <= 0):
+        raise ValueError("travel must be a strictly increasing 1-D array of at least 2 values")
+    q = np.asarray(interpolated_quat, dtype=float)
+    if q.shape != (travel.size, 4):
+        raise ValueError(f"interpolated_quat must have shape ({travel.size}, 4), got {q.shape}")
+    missing = {"boundary", "travel_mm", "theta_e"} - set(errors.columns)
+    if missing:
+        raise ValueError(f"errors lacks columns {sorted(missing)}")
+    for b, g in errors.groupby("boundary"):
+        if len(g) != travel.size or not np.allclose(g.travel_mm.to_numpy(), travel, atol=1e-9):
+            raise ValueError(f"errors of boundary {b!r} are not at the travel samples")
+    return travel, q
+
+
+def _polylines(model, points):
+    """Per linkage polyline: (label, (N, k, 3) vertices); names from ``model.LINKAGE``."""
+    out = []
+    for label, names in model.LINKAGE:
+        unknown = [n for n in names if n not in points]
+        if unknown:
+            raise ValueError(f"LINKAGE {label!r} names unknown points {unknown}")
+        out.append((label, np.stack([points[n] for n in names], axis=1)))
+    return out
+
+
+def _label_anchors(polylines, centroid):
+    """Label positions: each polyline's mean point, pushed out from the linkage centroid."""
+    anchors = []
+    for _, v in polylines:
+        mean = v.mean(axis=1)
+        anchors.append(mean + 0.45 * (mean - centroid))
+    return np.stack(anchors, axis=1)  # (N, L, 3)
+
+
+def _eye(points, direction=(1.0, 0.45, 0.35), distance=2.4):
+    """Eye position and target looking at ``points`` ((m, 3), mm) from ``direction``."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    target = (lo + hi) / 2.0
+    radius = max(float(np.linalg.norm(hi - lo)) / 2.0, 1.0)
+    d = np.asarray(direction) / np.linalg.norm(direction)
+    return target + distance * radius * d, target
+
+
+def _blueprint(travel_um, eye, magnified_eye, factor):
     import rerun.blueprint as rrb
+
+    full = rrb.TimeRange(
+        start=rrb.TimeRangeBoundary.absolute(seq=int(travel_um[0])),
+        end=rrb.TimeRangeBoundary.absolute(seq=int(travel_um[-1])),
+    )
+
+    def camera(e):
+        return rrb.EyeControls3D(position=e[0], look_target=e[1], eye_up=[0.0, 0.0, 1.0])
 
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Spatial3DView(name="suspension (mm)", origin="/world"),
-            rrb.TimeSeriesView(name="log10 theta_e per end condition", origin="/log10_theta_e"),
-            column_shares=[3, 2],
+            rrb.Spatial3DView(
+                name="suspension, vehicle frame (mm)", origin="/world", eye_controls=camera(eye)
+            ),
+            rrb.Vertical(
+                rrb.TimeSeriesView(
+                    name="log10 theta_e per end condition, whole travel (um)",
+                    origin="/log10_theta_e",
+                    time_ranges=rrb.VisibleTimeRange(TIMELINE, range=full),
+                    axis_x=rrb.TimeAxis(view_range=full),
+                    plot_legend=rrb.PlotLegend(corner="LeftTop"),
+                ),
+                rrb.Horizontal(
+                    rrb.Spatial3DView(
+                        name=f"upright frames, error magnified x{factor:.0e}",
+                        origin="/magnified",
+                        eye_controls=camera(magnified_eye),
+                    ),
+                    rrb.TextDocumentView(name="about this recording", origin="/description"),
+                    column_shares=[1, 1],
+                ),
+                row_shares=[3, 2],
+            ),
+            column_shares=[1, 1],
         ),
-        rrb.TimePanel(timeline=TIMELINE),
+        rrb.TimePanel(timeline=TIMELINE, play_state="paused"),
         collapse_panels=True,
     )
 
 
-def write_recording(path, model, travel, interpolated_quat, errors: pd.DataFrame, title: str):
+def _description(title, geometry, n, method, boundaries, travel, factor, max_angle):
+    ends = "\n".join(f"* **{b}**: {_END_CONDITIONS.get(b, b)}" for b in boundaries)
+    n_text = f"n = {n} look-up points" if n is not None else "look-up points"
+    return f"""# {title}
+
+**Geometry** `{geometry}`, {n_text}, travel {travel[0]:g} to {travel[-1]:g} mm,
+{travel.size} exact samples. Timeline `{TIMELINE}`: wheel travel in micrometres
+(click or drag in the time panel or the plot to move along the travel).
+
+**theta_e** (plot, log10) = angle(R_exact, R_interp) / mean angle between
+successive look-up points; angle = 2 atan2(|v|, |w|) of the relative
+quaternion. It is 0 at the look-up points and largest near the ends.
+
+**End conditions** (nonuniform knots = travel, Newton solver):
+{ends}
+
+**3D view**: vehicle frame (x forward, y left, z up, mm), 100 mm scale bar;
+triads (x red, y green, z blue) of the **exact** upright frame at the wheel
+centre and of the **interpolated** one ({method}), 150 mm ahead.
+
+**Magnified view**: both frames at one origin, the interpolated one's error
+rotation magnified x{factor:.0e} (largest true error {max_angle:.2e} rad);
+the black arrow is the error rotation vector x{factor:.0e}, 80 mm per rad.
+"""
+
+
+def write_recording(
+    path,
+    model,
+    travel,
+    interpolated_quat,
+    errors: pd.DataFrame,
+    title: str,
+    *,
+    geometry: str | None = None,
+    n: int | None = None,
+    data_travel=None,
+    method: str = "the paper method",
+):
     """Write the recording of one case.
 
     Parameters
     ----------
     path : path-like
         Output ``.rrd``.
-    model : quatspline.suspension.DoubleWishbone
-        Exact model (poses at ``travel``).
+    model : object
+        Exact model with ``pose(travel)`` (``.rotation``, ``.points[name]`` in
+        mm) and the class attributes ``LINKAGE`` and ``CHASSIS_POINTS`` (e.g.
+        :class:`quatspline.suspension.DoubleWishbone`); only ``wheel_center``
+        is assumed among the point names.
     travel : ndarray (N,)
-        Sample travels in mm.
+        Sample travels in mm, strictly increasing.
     interpolated_quat : ndarray (N, 4)
-        The paper method's orientation at ``travel``, scalar-last.
+        The interpolated orientation at ``travel``, scalar-last.
     errors : DataFrame
-        Columns ``boundary, travel_mm, theta_e`` (one series per boundary).
+        Columns ``boundary, travel_mm, theta_e`` (one series per boundary, at
+        ``travel``).
     title : str
         Recording name.
+    geometry, n, method : optional
+        Geometry name, number of look-up points and the interpolated frame's
+        method, for the text panel.
+    data_travel : array-like, optional
+        Travel of the look-up points (mm), marked on the plot.
+
+    Raises
+    ------
+    ValueError
+        For a model without ``LINKAGE``/``CHASSIS_POINTS`` or naming unknown
+        points, mismatched shapes, or errors not at ``travel``.
+    RuntimeError
+        If ``RERUN=off`` is set (rerun would write an empty recording).
     """
     import rerun as rr
 
     if os.environ.get("RERUN", "").lower() == "off":
         raise RuntimeError("RERUN=off is set: rerun would silently write an empty recording")
+    travel, q_interp = _check(model, travel, interpolated_quat, errors)
     pose = model.pose(travel)
+    points = {k: np.asarray(v, dtype=float) for k, v in pose.points.items()}
+    if "wheel_center" not in points:
+        raise ValueError("model pose has no 'wheel_center' point")
+    chassis = list(model.CHASSIS_POINTS)
+    unknown = [c for c in chassis if c not in points]
+    if unknown:
+        raise ValueError(f"CHASSIS_POINTS names unknown points {unknown}")
+    polylines = _polylines(model, points)
+    travel_um = np.round(travel * 1000.0).astype(np.int64)
     q_exact = pose.rotation.as_quat()
+    r_exact = Rotation.from_quat(q_exact)
+    rel = (r_exact.inv() * Rotation.from_quat(q_interp)).as_rotvec()  # body frame, rad
+    max_angle = float(np.max(np.linalg.norm(rel, axis=1)))
+    factor = magnification(max_angle)
+    q_magnified = (r_exact * Rotation.from_rotvec(factor * rel)).as_quat()
+    error_axis = r_exact.apply(rel) * factor * _AXIS_MM  # space frame, mm
+
+    all_pts = np.concatenate([v.reshape(-1, 3) for _, v in polylines] + [points["wheel_center"]])
+    mid = travel.size // 2
+    centroid = np.concatenate([v[mid] for _, v in polylines]).mean(axis=0)
+    anchors = _label_anchors(polylines, centroid)
+    view_pts = np.concatenate([all_pts, anchors.reshape(-1, 3), all_pts + _SIDE_BY_SIDE])
+    eye = _eye(view_pts)
+    magnified_eye = _eye(np.array([[-1, -1, -1], [1, 1, 1]]) * _AXIS_MM, distance=2.2)
+
     rec = rr.RecordingStream("quatspline", recording_id=uuid.uuid5(uuid.NAMESPACE_URL, title))
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    rec.save(path, default_blueprint=_blueprint())
+    rec.save(path, default_blueprint=_blueprint(travel_um, eye, magnified_eye, factor))
     rec.send_recording_name(title)
-    p = {k: np.asarray(v) for k, v in pose.points.items()}
-    chassis = [
-        "upper_arm_front",
-        "upper_arm_rear",
-        "lower_arm_front",
-        "lower_arm_rear",
-        "tie_rod_inner",
-    ]
+    boundaries = list(dict.fromkeys(errors.boundary))
+    geometry = geometry or getattr(getattr(model, "geometry", None), "name", type(model).__name__)
     rec.log(
-        "world/linkage/chassis_pivots",
-        rr.Points3D([p[k][0] for k in chassis], labels=chassis, radii=6.0),
+        "description",
+        rr.TextDocument(
+            _description(title, geometry, n, method, boundaries, travel, factor, max_angle),
+            media_type=rr.MediaType.MARKDOWN,
+        ),
         static=True,
     )
-    triad = rr.Arrows3D(
-        vectors=np.eye(3) * _AXIS_MM, colors=[[255, 0, 0], [0, 200, 0], [0, 0, 255]], radii=2.0
+    rec.log("world", rr.ViewCoordinates.FLU, static=True)
+    rec.log("magnified", rr.ViewCoordinates.FLU, static=True)
+    rec.log(
+        "world/linkage/chassis_pivots",
+        rr.Points3D(
+            [points[c][0] for c in chassis], labels=chassis, radii=6.0, colors=_PIVOT_COLOR
+        ),
+        static=True,
     )
-    rec.log("world/upright/exact/axes", triad, static=True)
-    rec.log("world/upright/interpolated/axes", triad, static=True)
-    for b in errors.boundary.unique():
+    bottom = all_pts.min(axis=0)
+    start = np.array([all_pts[:, 0].min(), all_pts[:, 1].min(), bottom[2] - 40.0])
+    rec.log(
+        "world/scale",
+        rr.LineStrips3D(
+            [[start, start + [_SCALE_MM, 0.0, 0.0]]],
+            labels=[f"{_SCALE_MM:g} mm"],
+            colors=[[0, 0, 0]],
+            radii=2.0,
+        ),
+        static=True,
+    )
+    triad = rr.Arrows3D(vectors=np.eye(3) * _AXIS_MM, colors=_TRIAD_COLORS, radii=2.0)
+    frames = {
+        "world/upright/exact": "exact",
+        "world/upright/interpolated": "interpolated",
+        "magnified/exact": "exact",
+        "magnified/interpolated": f"interpolated, error x{factor:.0e}",
+    }
+    for entity, label in frames.items():
+        rec.log(f"{entity}/axes", triad, static=True)
+        rec.log(
+            f"{entity}/label",
+            rr.Points3D(
+                [[0.0, 0.0, -0.35 * _AXIS_MM if "exact" in entity else 1.2 * _AXIS_MM]],
+                labels=[label],
+                radii=3.0,
+                colors=[[0, 0, 0]],
+            ),
+            static=True,
+        )
+    for b in boundaries:
         rec.log(f"log10_theta_e/{b}", rr.SeriesLines(names=b, colors=_COLORS.get(b)), static=True)
-    series = {b: g.set_index("travel_mm").theta_e for b, g in errors.groupby("boundary")}
-    for i, x in enumerate(travel):
-        rec.set_time(TIMELINE, sequence=int(round(x * 1000.0)))
-
-        def pt(name, i=i):
-            return p[name][i]
-
+    if data_travel is not None:
+        dt = np.asarray(data_travel, dtype=float)
+        name = f"look-up points (n = {dt.size})"
+        rec.log(
+            "log10_theta_e/look_up_points",
+            rr.SeriesPoints(names=name, colors=[[0, 0, 0]], markers="up", marker_sizes=4.0),
+            static=True,
+        )
+        for x in dt:
+            rec.set_time(TIMELINE, sequence=int(round(x * 1000.0)))
+            rec.log("log10_theta_e/look_up_points", rr.Scalars(_LOG_FLOOR))
+    series = {b: g.theta_e.to_numpy() for b, g in errors.groupby("boundary")}
+    labels = [label for label, _ in polylines]
+    colors = [_LINK_COLORS[k % len(_LINK_COLORS)] for k in range(len(polylines))]
+    for i in range(travel.size):
+        rec.set_time(TIMELINE, sequence=int(travel_um[i]))
+        wc = points["wheel_center"][i]
         rec.log(
             "world/linkage",
-            rr.LineStrips3D(
-                [
-                    [pt("upper_arm_front"), pt("upper_ball_joint"), pt("upper_arm_rear")],
-                    [pt("lower_arm_front"), pt("lower_ball_joint"), pt("lower_arm_rear")],
-                    [pt("tie_rod_inner"), pt("tie_rod_outer")],
-                    [
-                        pt("lower_ball_joint"),
-                        pt("upper_ball_joint"),
-                        pt("tie_rod_outer"),
-                        pt("lower_ball_joint"),
-                        pt("wheel_center"),
-                        pt("upper_ball_joint"),
-                    ],
-                ],
-                labels=["upper wishbone", "lower wishbone", "tie rod", "upright"],
-                radii=2.5,
-            ),
+            rr.LineStrips3D([v[i] for _, v in polylines], colors=colors, radii=2.5),
         )
-        rec.log("world/linkage/wheel_center", rr.Points3D([pt("wheel_center")], radii=8.0))
+        rec.log(
+            "world/linkage/labels",
+            rr.Points3D(anchors[i], labels=labels, colors=colors, radii=0.5),
+        )
+        rec.log("world/linkage/wheel_center", rr.Points3D([wc], radii=8.0, colors=_PIVOT_COLOR))
         rec.log(
             "world/upright/exact",
-            rr.Transform3D(
-                translation=pt("wheel_center"), quaternion=rr.Quaternion(xyzw=q_exact[i])
-            ),
+            rr.Transform3D(translation=wc, quaternion=rr.Quaternion(xyzw=q_exact[i])),
         )
         rec.log(
             "world/upright/interpolated",
             rr.Transform3D(
-                translation=pt("wheel_center") + _SIDE_BY_SIDE,
-                quaternion=rr.Quaternion(xyzw=interpolated_quat[i]),
+                translation=wc + _SIDE_BY_SIDE, quaternion=rr.Quaternion(xyzw=q_interp[i])
             ),
         )
+        rec.log("magnified/exact", rr.Transform3D(quaternion=rr.Quaternion(xyzw=q_exact[i])))
+        rec.log(
+            "magnified/interpolated",
+            rr.Transform3D(quaternion=rr.Quaternion(xyzw=q_magnified[i])),
+        )
+        rec.log(
+            "magnified/error_axis",
+            rr.Arrows3D(vectors=[error_axis[i]], colors=[[0, 0, 0]], radii=2.5),
+        )
         for b, s in series.items():
-            rec.log(f"log10_theta_e/{b}", rr.Scalars(np.log10(max(float(s.iloc[i]), 1e-16))))
+            value = np.log10(max(float(s[i]), 10.0**_LOG_FLOOR))
+            rec.log(f"log10_theta_e/{b}", rr.Scalars(value))
     rec.flush()
     rec.disconnect()
 

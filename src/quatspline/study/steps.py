@@ -178,11 +178,15 @@ def geometry_comparison(error_csvs, summary_csv, stem, n, paper_method):
     figures.geometries(errors, pd.read_csv(summary_csv), stem, n, pm)
 
 
-def recording(geometry_yaml, curve_csv, errors_csv, out_rrd, title):
+def recording(
+    geometry_yaml, curve_csv, errors_csv, out_rrd, title, datapoints_csv=None, paper_method=None
+):
     """The rerun recording of one (geometry, n) case (see :mod:`quatspline.study.recording`).
 
     ``curve_csv`` holds the paper method's orientation at the truth samples
-    (``travel_mm, qx, qy, qz, qw``), written by :func:`fit_case`.
+    (``travel_mm, qx, qy, qz, qw``), written by :func:`fit_case`;
+    ``datapoints_csv`` the paper method's look-up points (marked on the plot),
+    ``paper_method`` its ``variant, boundary, solver`` (named in the text panel).
     """
     from quatspline.study.recording import write_recording
     from quatspline.suspension import DoubleWishbone, load_geometry
@@ -190,13 +194,22 @@ def recording(geometry_yaml, curve_csv, errors_csv, out_rrd, title):
     curve = pd.read_csv(curve_csv)
     errors = pd.read_csv(errors_csv)
     nu = errors[(errors.variant == "nonuniform") & (errors.solver == "newton")]
+    model = DoubleWishbone(load_geometry(geometry_yaml))
+    data_travel = None if datapoints_csv is None else pd.read_csv(datapoints_csv).travel_mm
+    method = "the paper method"
+    if paper_method is not None:
+        method += ": {variant}, {boundary} ends, {solver}".format(**paper_method)
     write_recording(
         out_rrd,
-        DoubleWishbone(load_geometry(geometry_yaml)),
+        model,
         curve.travel_mm.to_numpy(),
         curve[["qx", "qy", "qz", "qw"]].to_numpy(),
         nu[["boundary", "travel_mm", "theta_e"]],
         title,
+        geometry=model.geometry.name,
+        n=None if data_travel is None else len(data_travel),
+        data_travel=data_travel,
+        method=method,
     )
 
 

@@ -115,6 +115,33 @@ class DoubleWishbone:
         axis, design pose at a reach limit / dead centre).
     """
 
+    #: Polylines to draw the linkage: (label, hardpoint names in order), for
+    #: drawings that know no model (e.g. :mod:`quatspline.study.recording`).
+    LINKAGE: tuple[tuple[str, tuple[str, ...]], ...] = (
+        ("upper wishbone", ("upper_arm_front", "upper_ball_joint", "upper_arm_rear")),
+        ("lower wishbone", ("lower_arm_front", "lower_ball_joint", "lower_arm_rear")),
+        ("tie rod", ("tie_rod_inner", "tie_rod_outer")),
+        (
+            "upright",
+            (
+                "lower_ball_joint",
+                "upper_ball_joint",
+                "tie_rod_outer",
+                "lower_ball_joint",
+                "wheel_center",
+                "upper_ball_joint",
+            ),
+        ),
+    )
+    #: Chassis-fixed hardpoints (pivots), names of ``pose(...).points``.
+    CHASSIS_POINTS: tuple[str, ...] = (
+        "upper_arm_front",
+        "upper_arm_rear",
+        "lower_arm_front",
+        "lower_arm_rear",
+        "tie_rod_inner",
+    )
+
     def __init__(self, geometry: Geometry):
         self.geometry = geometry
         self._chain = ClosedFormChain(geometry)

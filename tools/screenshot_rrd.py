@@ -1,0 +1,154 @@
+"""Screenshot a rerun recording as a user sees it: web viewer in headless Chromium (WebGL).
+
+Starts ``rerun FILE --web-viewer --renderer webgl`` on localhost, opens the page in
+headless Chromium (SwiftShader WebGL) with a remote-debugging port, waits for the
+wasm viewer to load, and saves a PNG over the Chrome DevTools Protocol. Both
+processes are started here and stopped here (by their own process ids).
+
+Usage (from the repository root, with the project's venv and Chromium installed)::
+
+    pip install -c constraints.txt -e ".[screenshots]"   # websocket-client
+    python tools/screenshot_rrd.py results/rerun/hmmwv_front_n33.rrd docs/rerun_hmmwv_front_n33.png
+
+Options: ``--wait`` seconds before the shot (default 35: the page needs ~25 s
+for its wasm), ``--size 1600x1000``, ``--when travel_um@0`` (appends the
+viewer URL fragment ``#when=...``, which moves the time cursor there), ``--chromium`` path.
+"""
+
+from __future__ import annotations
+
+import argparse
+import base64
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+from pathlib import Path
+from urllib.parse import quote
+
+HOST = "127.0.0.1"
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind((HOST, 0))
+        return s.getsockname()[1]
+
+
+def _wait_http(url: str, timeout: float) -> str:
+    end = time.monotonic() + timeout
+    while True:
+        try:
+            with urllib.request.urlopen(url, timeout=2) as r:
+                return r.read().decode()
+        except OSError:
+            if time.monotonic() > end:
+                raise
+            time.sleep(0.5)
+
+
+def _cdp(ws_url: str, method: str, params: dict | None = None, timeout: float = 300.0) -> dict:
+    import websocket
+
+    ws = websocket.create_connection(ws_url, timeout=timeout)
+    try:
+        ws.send(json.dumps({"id": 1, "method": method, "params": params or {}}))
+        while True:
+            msg = json.loads(ws.recv())
+            if msg.get("id") == 1:
+                if "error" in msg:
+                    raise RuntimeError(f"{method}: {msg['error']}")
+                return msg["result"]
+    finally:
+        ws.close()
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+def screenshot(rrd, png, wait=35.0, size=(1600, 1000), when=None, chromium=None):
+    """Save a PNG of ``rrd`` in the rerun web viewer; returns the page URL used."""
+    chromium = chromium or shutil.which("chromium") or shutil.which("chromium-browser")
+    if not chromium:
+        raise SystemExit("chromium not found: apt-get install -y chromium")
+    rrd = Path(rrd).resolve()
+    if not rrd.is_file():
+        raise SystemExit(f"{rrd}: no such recording")
+    web_port, grpc_port, cdp_port = _free_port(), _free_port(), _free_port()
+    viewer = subprocess.Popen(
+        [
+            sys.executable, "-m", "rerun", str(rrd), "--web-viewer", "--renderer", "webgl",
+            "--bind", HOST, "--web-viewer-port", str(web_port), "--port", str(grpc_port),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**__import__("os").environ, "BROWSER": "true"},
+    )  # fmt: skip
+    browser = None
+    profile = tempfile.TemporaryDirectory(prefix="rrd-shot-")
+    try:
+        _wait_http(f"http://{HOST}:{web_port}/", 60)
+        grpc = f"rerun+http://{HOST}:{grpc_port}/proxy"
+        url = f"http://{HOST}:{web_port}/?url={quote(grpc, safe='')}&renderer=webgl"
+        if when is not None:
+            url += f"#when={when}"
+        w, h = size
+        browser = subprocess.Popen(
+            [
+                chromium, "--headless=new", "--no-sandbox", "--disable-gpu-sandbox",
+                f"--remote-debugging-port={cdp_port}", f"--remote-debugging-address={HOST}",
+                "--use-gl=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist",
+                f"--window-size={w},{h}", f"--user-data-dir={profile.name}", url,
+            ],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )  # fmt: skip
+        pages = json.loads(_wait_http(f"http://{HOST}:{cdp_port}/json/list", 30))
+        page = next(p for p in pages if p.get("type") == "page")
+        _cdp(
+            page["webSocketDebuggerUrl"],
+            "Emulation.setDeviceMetricsOverride",
+            {"width": w, "height": h, "deviceScaleFactor": 1, "mobile": False},
+        )
+        time.sleep(wait)
+        shot = _cdp(page["webSocketDebuggerUrl"], "Page.captureScreenshot", {"format": "png"})
+        Path(png).parent.mkdir(parents=True, exist_ok=True)
+        Path(png).write_bytes(base64.b64decode(shot["data"]))
+        return url
+    finally:
+        if browser is not None:
+            _stop(browser)
+        _stop(viewer)
+        profile.cleanup()
+
+
+def main(argv=None):
+    """Command line: ``screenshot_rrd.py RRD PNG [--wait S] [--size WxH] [--when MM]``."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("rrd")
+    ap.add_argument("png")
+    ap.add_argument("--wait", type=float, default=35.0)
+    ap.add_argument("--size", default="1600x1000")
+    ap.add_argument("--when", default=None, help="TIMELINE@TIME for the cursor, e.g. travel_um@0")
+    ap.add_argument("--chromium", default=None)
+    a = ap.parse_args(argv)
+    w, h = (int(v) for v in a.size.lower().split("x"))
+    url = screenshot(a.rrd, a.png, a.wait, (w, h), a.when, a.chromium)
+    print(f"{a.png}  ({url})")
+
+
+if __name__ == "__main__":
+    main()
