@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import base64
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -87,18 +88,18 @@ def screenshot(rrd, png, wait=35.0, size=(1600, 1000), when=None, chromium=None)
     if not rrd.is_file():
         raise SystemExit(f"{rrd}: no such recording")
     web_port, grpc_port, cdp_port = _free_port(), _free_port(), _free_port()
+    profile = tempfile.TemporaryDirectory(prefix="rrd-shot-")
+    viewer_log = open(Path(profile.name) / "viewer.log", "w+")  # noqa: SIM115 (closed below)
     viewer = subprocess.Popen(
         [
             sys.executable, "-m", "rerun", str(rrd), "--web-viewer", "--renderer", "webgl",
             "--bind", HOST, "--web-viewer-port", str(web_port), "--port", str(grpc_port),
         ],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-        env={**__import__("os").environ, "BROWSER": "true"},
+        stdout=viewer_log,
+        stderr=subprocess.STDOUT,
+        env={**os.environ, "BROWSER": "true"},
     )  # fmt: skip
     browser = None
-    profile = tempfile.TemporaryDirectory(prefix="rrd-shot-")
     try:
         _wait_http(f"http://{HOST}:{web_port}/", 60)
         grpc = f"rerun+http://{HOST}:{grpc_port}/proxy"
@@ -111,7 +112,7 @@ def screenshot(rrd, png, wait=35.0, size=(1600, 1000), when=None, chromium=None)
                 chromium, "--headless=new", "--no-sandbox", "--disable-gpu-sandbox",
                 f"--remote-debugging-port={cdp_port}", f"--remote-debugging-address={HOST}",
                 "--use-gl=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist",
-                f"--window-size={w},{h}", f"--user-data-dir={profile.name}", url,
+                f"--window-size={w},{h}", f"--user-data-dir={Path(profile.name) / 'chromium'}", url,
             ],
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
@@ -128,10 +129,15 @@ def screenshot(rrd, png, wait=35.0, size=(1600, 1000), when=None, chromium=None)
         Path(png).parent.mkdir(parents=True, exist_ok=True)
         Path(png).write_bytes(base64.b64decode(shot["data"]))
         return url
+    except BaseException:
+        viewer_log.seek(0)
+        print("rerun viewer log (tail):", *viewer_log.readlines()[-20:], sep="\n", file=sys.stderr)
+        raise
     finally:
         if browser is not None:
             _stop(browser)
         _stop(viewer)
+        viewer_log.close()
         profile.cleanup()
 
 
