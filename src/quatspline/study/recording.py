@@ -61,6 +61,7 @@ _COLORS = {
 _LINK_COLORS = [[25, 60, 140], [150, 30, 30], [20, 105, 45], [95, 40, 130], [120, 80, 10]]
 _PIVOT_COLOR = [60, 60, 60]
 _TRIAD_COLORS = [[220, 0, 0], [0, 160, 0], [0, 0, 230]]
+_PALE_TRIAD_COLORS = [[250, 170, 170], [160, 225, 160], [170, 170, 250]]
 _END_CONDITIONS = {
     "paper": "the paper's end conditions (eq. 17/19)",
     "natural": "zero angular acceleration at both ends",
@@ -115,7 +116,7 @@ def _label_anchors(polylines, centroid):
     return np.stack(anchors, axis=1)  # (N, L, 3)
 
 
-def _eye(points, direction=(1.0, 0.45, 0.35), distance=2.4):
+def _eye(points, direction=(1.0, 1.0, 0.55), distance=1.6):
     """Eye position and target looking at ``points`` ((m, 3), mm) from ``direction``."""
     lo, hi = points.min(axis=0), points.max(axis=0)
     target = (lo + hi) / 2.0
@@ -124,7 +125,7 @@ def _eye(points, direction=(1.0, 0.45, 0.35), distance=2.4):
     return target + distance * radius * d, target
 
 
-def _blueprint(travel_um, eye, magnified_eye, factor):
+def _blueprint(travel_um, eye, magnified_eye, factor, y_max):
     import rerun.blueprint as rrb
 
     full = rrb.TimeRange(
@@ -146,6 +147,8 @@ def _blueprint(travel_um, eye, magnified_eye, factor):
                     origin="/log10_theta_e",
                     time_ranges=rrb.VisibleTimeRange(TIMELINE, range=full),
                     axis_x=rrb.TimeAxis(view_range=full),
+                    # Three decades of head room: the legend sits above the curves.
+                    axis_y=rrb.ScalarAxis(range=(_LOG_FLOOR - 0.5, y_max + 3.0)),
                     plot_legend=rrb.PlotLegend(corner="LeftTop"),
                 ),
                 rrb.Horizontal(
@@ -161,7 +164,7 @@ def _blueprint(travel_um, eye, magnified_eye, factor):
             ),
             column_shares=[1, 1],
         ),
-        rrb.TimePanel(timeline=TIMELINE, play_state="paused"),
+        rrb.TimePanel(timeline=TIMELINE, play_state="paused", state="collapsed"),
         collapse_panels=True,
     )
 
@@ -187,7 +190,8 @@ triads (x red, y green, z blue) of the **exact** upright frame at the wheel
 centre and of the **interpolated** one ({method}), 150 mm ahead.
 
 **Magnified view**: both frames at one origin, the interpolated one's error
-rotation magnified x{factor:.0e} (largest true error {max_angle:.2e} rad);
+rotation magnified x{factor:.0e} (largest true error {max_angle:.2e} rad;
+the exact triad is the pale, thick one);
 the black arrow is the error rotation vector x{factor:.0e}, 80 mm per rad.
 """
 
@@ -272,7 +276,8 @@ def write_recording(
 
     rec = rr.RecordingStream("quatspline", recording_id=uuid.uuid5(uuid.NAMESPACE_URL, title))
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    rec.save(path, default_blueprint=_blueprint(travel_um, eye, magnified_eye, factor))
+    y_max = float(np.log10(max(float(errors.theta_e.max()), 10.0**_LOG_FLOOR)))
+    rec.save(path, default_blueprint=_blueprint(travel_um, eye, magnified_eye, factor, y_max))
     rec.send_recording_name(title)
     boundaries = list(dict.fromkeys(errors.boundary))
     geometry = geometry or getattr(getattr(model, "geometry", None), "name", type(model).__name__)
@@ -306,6 +311,8 @@ def write_recording(
         static=True,
     )
     triad = rr.Arrows3D(vectors=np.eye(3) * _AXIS_MM, colors=_TRIAD_COLORS, radii=2.0)
+    # In the magnified view the exact triad is a pale, thick sleeve around the other.
+    pale = rr.Arrows3D(vectors=np.eye(3) * _AXIS_MM, colors=_PALE_TRIAD_COLORS, radii=4.5)
     frames = {
         "world/upright/exact": "exact",
         "world/upright/interpolated": "interpolated",
@@ -313,7 +320,7 @@ def write_recording(
         "magnified/interpolated": f"interpolated, error x{factor:.0e}",
     }
     for entity, label in frames.items():
-        rec.log(f"{entity}/axes", triad, static=True)
+        rec.log(f"{entity}/axes", pale if entity == "magnified/exact" else triad, static=True)
         rec.log(
             f"{entity}/label",
             rr.Points3D(
