@@ -112,7 +112,7 @@ def _label_anchors(polylines, centroid):
     anchors = []
     for _, v in polylines:
         mean = v.mean(axis=1)
-        anchors.append(mean + 0.45 * (mean - centroid))
+        anchors.append(mean + 0.6 * (mean - centroid))
     return np.stack(anchors, axis=1)  # (N, L, 3)
 
 
@@ -147,9 +147,9 @@ def _blueprint(travel_um, eye, magnified_eye, factor, y_max):
                     origin="/log10_theta_e",
                     time_ranges=rrb.VisibleTimeRange(TIMELINE, range=full),
                     axis_x=rrb.TimeAxis(view_range=full),
-                    # Three decades of head room: the legend sits above the curves.
-                    axis_y=rrb.ScalarAxis(range=(_LOG_FLOOR - 0.5, y_max + 3.0)),
-                    plot_legend=rrb.PlotLegend(corner="LeftTop"),
+                    # Four decades of head room: the legend sits above the curves.
+                    axis_y=rrb.ScalarAxis(range=(_LOG_FLOOR - 0.5, y_max + 4.0)),
+                    plot_legend=rrb.PlotLegend(corner="RightTop"),
                 ),
                 rrb.Horizontal(
                     rrb.Spatial3DView(
@@ -160,7 +160,7 @@ def _blueprint(travel_um, eye, magnified_eye, factor, y_max):
                     rrb.TextDocumentView(name="about this recording", origin="/description"),
                     column_shares=[1, 1],
                 ),
-                row_shares=[3, 2],
+                row_shares=[1, 1],
             ),
             column_shares=[1, 1],
         ),
@@ -324,7 +324,13 @@ def write_recording(
         rec.log(
             f"{entity}/label",
             rr.Points3D(
-                [[0.0, 0.0, -0.35 * _AXIS_MM if "exact" in entity else 1.2 * _AXIS_MM]],
+                [
+                    [
+                        0.0,
+                        0.0,
+                        1.2 * _AXIS_MM if entity == "magnified/interpolated" else -0.35 * _AXIS_MM,
+                    ]
+                ],
                 labels=[label],
                 radii=3.0,
                 colors=[[0, 0, 0]],
@@ -341,46 +347,58 @@ def write_recording(
             rr.SeriesPoints(names=name, colors=[[0, 0, 0]], markers="up", marker_sizes=4.0),
             static=True,
         )
-        for x in dt:
-            rec.set_time(TIMELINE, sequence=int(round(x * 1000.0)))
-            rec.log("log10_theta_e/look_up_points", rr.Scalars(_LOG_FLOOR))
+        rec.send_columns(
+            "log10_theta_e/look_up_points",
+            [rr.TimeColumn(TIMELINE, sequence=np.round(dt * 1000.0).astype(np.int64))],
+            rr.Scalars.columns(scalars=np.full(dt.size, _LOG_FLOOR)),
+        )
     series = {b: g.theta_e.to_numpy() for b, g in errors.groupby("boundary")}
     labels = [label for label, _ in polylines]
     colors = [_LINK_COLORS[k % len(_LINK_COLORS)] for k in range(len(polylines))]
-    for i in range(travel.size):
-        rec.set_time(TIMELINE, sequence=int(travel_um[i]))
-        wc = points["wheel_center"][i]
-        rec.log(
-            "world/linkage",
-            rr.LineStrips3D([v[i] for _, v in polylines], colors=colors, radii=2.5),
+    # Static looks, then one columnar send per entity: a chunk per entity, not per sample
+    # (the viewer loads it in seconds instead of minutes).
+    rec.log("world/linkage", rr.LineStrips3D.from_fields(colors=colors, radii=2.5), static=True)
+    rec.log(
+        "world/linkage/labels",
+        rr.Points3D.from_fields(labels=labels, colors=colors, radii=0.5),
+        static=True,
+    )
+    rec.log(
+        "world/linkage/wheel_center",
+        rr.Points3D.from_fields(radii=8.0, colors=_PIVOT_COLOR),
+        static=True,
+    )
+    rec.log(
+        "magnified/error_axis",
+        rr.Arrows3D.from_fields(colors=[[0, 0, 0]], radii=2.5),
+        static=True,
+    )
+    times = [rr.TimeColumn(TIMELINE, sequence=travel_um)]
+    k = len(polylines)
+    strips = [v[i] for i in range(travel.size) for _, v in polylines]
+    rec.send_columns(
+        "world/linkage", times, rr.LineStrips3D.columns(strips=strips).partition([k] * travel.size)
+    )
+    rec.send_columns(
+        "world/linkage/labels",
+        times,
+        rr.Points3D.columns(positions=anchors.reshape(-1, 3)).partition([k] * travel.size),
+    )
+    wc = points["wheel_center"]
+    rec.send_columns("world/linkage/wheel_center", times, rr.Points3D.columns(positions=wc))
+    for entity, translation, quat in (
+        ("world/upright/exact", wc, q_exact),
+        ("world/upright/interpolated", wc + _SIDE_BY_SIDE, q_interp),
+        ("magnified/exact", np.zeros_like(wc), q_exact),
+        ("magnified/interpolated", np.zeros_like(wc), q_magnified),
+    ):
+        rec.send_columns(
+            entity, times, rr.Transform3D.columns(translation=translation, quaternion=quat)
         )
-        rec.log(
-            "world/linkage/labels",
-            rr.Points3D(anchors[i], labels=labels, colors=colors, radii=0.5),
-        )
-        rec.log("world/linkage/wheel_center", rr.Points3D([wc], radii=8.0, colors=_PIVOT_COLOR))
-        rec.log(
-            "world/upright/exact",
-            rr.Transform3D(translation=wc, quaternion=rr.Quaternion(xyzw=q_exact[i])),
-        )
-        rec.log(
-            "world/upright/interpolated",
-            rr.Transform3D(
-                translation=wc + _SIDE_BY_SIDE, quaternion=rr.Quaternion(xyzw=q_interp[i])
-            ),
-        )
-        rec.log("magnified/exact", rr.Transform3D(quaternion=rr.Quaternion(xyzw=q_exact[i])))
-        rec.log(
-            "magnified/interpolated",
-            rr.Transform3D(quaternion=rr.Quaternion(xyzw=q_magnified[i])),
-        )
-        rec.log(
-            "magnified/error_axis",
-            rr.Arrows3D(vectors=[error_axis[i]], colors=[[0, 0, 0]], radii=2.5),
-        )
-        for b, s in series.items():
-            value = np.log10(max(float(s[i]), 10.0**_LOG_FLOOR))
-            rec.log(f"log10_theta_e/{b}", rr.Scalars(value))
+    rec.send_columns("magnified/error_axis", times, rr.Arrows3D.columns(vectors=error_axis))
+    for b, s in series.items():
+        value = np.log10(np.maximum(s.astype(float), 10.0**_LOG_FLOOR))
+        rec.send_columns(f"log10_theta_e/{b}", times, rr.Scalars.columns(scalars=value))
     rec.flush()
     rec.disconnect()
 
