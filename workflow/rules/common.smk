@@ -82,6 +82,7 @@ STUDY_OUTPUTS = [
 # Look-up table design (workflow/rules/design.smk), when the config has a `design:` block.
 DESIGN_OUTPUTS = (
     [f"{RESULTS}/design/{g}{s}.csv" for g in GEOMETRIES for s in ("", "_tables", "_errors")]
+    + [f"{RESULTS}/rerun/design/{g}.rrd" for g in GEOMETRIES]
     + [f"{RESULTS}/figures/{f}.{e}" for f in ("design_points_vs_tolerance", "design_errors")
        for e in FIGURE_FILES]
     if config.get("design")

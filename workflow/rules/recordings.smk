@@ -6,9 +6,12 @@ rule recording:
         geometry=lambda w: str(geometry_path(config, w.geometry)),
         curve=case_table("curve"),
         errors=case_table("errors"),
+        datapoints=lambda w: f"{RESULTS}/datapoints/{w.geometry}/{paper_sampling()}_n{w.n}.csv",
         code=lib("study/recording.py", "suspension/*.py"),
     output:
         f"{RESULTS}/rerun/{{geometry}}_n{{n}}.rrd",
+    params:
+        paper_method=config["paper_method"],
     log:
         f"{LOGS}/rerun/{{geometry}}_n{{n}}.log",
     resources:
@@ -16,3 +19,19 @@ rule recording:
         runtime=5,
     script:
         "../scripts/recording.py"
+
+
+rule design_recording:
+    input:
+        tables=f"{RESULTS}/design/{{geometry}}_tables.csv",
+        errors=f"{RESULTS}/design/{{geometry}}_errors.csv",
+        code=lib("study/design_recording.py"),
+    output:
+        f"{RESULTS}/rerun/design/{{geometry}}.rrd",
+    log:
+        f"{LOGS}/rerun/design_{{geometry}}.log",
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/design_recording.py"
