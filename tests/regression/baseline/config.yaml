@@ -19,10 +19,34 @@ config:
     - 257
     - 513
     samples: 5000
+  design:
+    boundaries:
+    - paper
+    - clamped
+    - not-a-knot
+    error_samples: 2000
+    figure_tol: 1.0e-07
+    max_n: 6000
+    skip:
+    - - adaptive
+      - paper
+    strategies:
+    - uniform
+    - constant-angle
+    - end-refined
+    - equidistributed
+    - adaptive
+    tolerances:
+    - 1.0e-05
+    - 1.0e-06
+    - 1.0e-07
+    - 1.0e-08
+    - 1.0e-09
   geometries:
   - hmmwv_front
   - sedan
   - generic
+  - bmw_e90_front
   geometry_dir: configs/suspension
   interior:
     first: 3
@@ -71,10 +95,17 @@ config:
   solvers:
   - fixed-point
   - newton
+  tables:
+  - csv: configs/tables/sedan_rig.csv
+    name: sedan_rig
+    truth: configs/tables/sedan_rig_truth.csv
   tol: 1.0e-14
   travel_range:
   - -80.0
   - 80.0
+  truth_check:
+    angle_tol_rad: 1.0e-12
+    wheel_center_tol_mm: 1.0e-09
   truth_samples: 500
   variants:
   - nonuniform
