@@ -95,7 +95,7 @@ def _groups(frame):
     return out
 
 
-def _blueprint(lo_um, hi_um):
+def _blueprint(lo_um, hi_um, n_designs, y_max):
     import rerun.blueprint as rrb
 
     full = rrb.TimeRange(
@@ -103,26 +103,36 @@ def _blueprint(lo_um, hi_um):
         end=rrb.TimeRangeBoundary.absolute(seq=int(hi_um)),
     )
 
-    def plot(name, origin):
+    def plot(name, origin, y_range):
+        # Head room above the data for the legend.
         return rrb.TimeSeriesView(
             name=name,
             origin=origin,
             time_ranges=rrb.VisibleTimeRange(TIMELINE, range=full),
             axis_x=rrb.TimeAxis(view_range=full),
+            axis_y=rrb.ScalarAxis(range=y_range),
             plot_legend=rrb.PlotLegend(corner="LeftTop"),
         )
 
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(
-                plot("log10 error (rad) along the travel (um), per design", "/error"),
-                plot("chosen table points along the travel (um), one lane per design", "/points"),
+                plot(
+                    "log10 error (rad) along the travel (um), per design",
+                    "/error",
+                    (_LOG_FLOOR - 0.5, y_max + 0.6 * (y_max - _LOG_FLOOR)),
+                ),
+                plot(
+                    "chosen table points along the travel (um), one lane per design",
+                    "/points",
+                    (0.5, 2.2 * n_designs + 0.5),
+                ),
                 row_shares=[3, 2],
             ),
             rrb.TextDocumentView(name="about this design", origin="/description"),
             column_shares=[3, 1],
         ),
-        rrb.TimePanel(timeline=TIMELINE, play_state="paused"),
+        rrb.TimePanel(timeline=TIMELINE, play_state="paused", state="collapsed"),
         collapse_panels=True,
     )
 
@@ -189,7 +199,11 @@ def write_design_recording(path, tables: pd.DataFrame, errors: pd.DataFrame, tit
         "quatspline-design", recording_id=uuid.uuid5(uuid.NAMESPACE_URL, title)
     )
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    rec.save(path, default_blueprint=_blueprint(round(lo * 1000), round(hi * 1000)))
+    tops = [errors.err_rad.max(), tables.tol_rad.max(skipna=True)]
+    top = max((float(v) for v in tops if pd.notna(v) and v > 0), default=10.0 ** (_LOG_FLOOR + 1))
+    y_max = float(np.log10(top))
+    bp = _blueprint(round(lo * 1000), round(hi * 1000), len(designs), y_max)
+    rec.save(path, default_blueprint=bp)
     rec.send_recording_name(title)
 
     rows = []
