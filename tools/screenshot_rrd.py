@@ -11,8 +11,7 @@ Usage (from the repository root, with the project's venv and Chromium installed)
     python tools/screenshot_rrd.py results/rerun/hmmwv_front_n33.rrd docs/rerun_hmmwv_front_n33.png
 
 Options: ``--wait`` seconds before the shot (default 35: the page needs ~25 s
-for its wasm), ``--size 1600x1000``, ``--when travel_um@0`` (appends the
-viewer URL fragment ``#when=...``, which moves the time cursor there), ``--chromium`` path.
+for its wasm), ``--size 1600x1000``, ``--chromium`` path.
 """
 
 from __future__ import annotations
@@ -79,7 +78,7 @@ def _stop(proc: subprocess.Popen) -> None:
             proc.wait()
 
 
-def screenshot(rrd, png, wait=35.0, size=(1600, 1000), when=None, chromium=None):
+def screenshot(rrd, png, wait=35.0, size=(1600, 1000), chromium=None):
     """Save a PNG of ``rrd`` in the rerun web viewer; returns the page URL used."""
     chromium = chromium or shutil.which("chromium") or shutil.which("chromium-browser")
     if not chromium:
@@ -104,8 +103,6 @@ def screenshot(rrd, png, wait=35.0, size=(1600, 1000), when=None, chromium=None)
         _wait_http(f"http://{HOST}:{web_port}/", 60)
         grpc = f"rerun+http://{HOST}:{grpc_port}/proxy"
         url = f"http://{HOST}:{web_port}/?url={quote(grpc, safe='')}&renderer=webgl"
-        if when is not None:
-            url += f"#when={when}"
         w, h = size
         browser = subprocess.Popen(
             [
@@ -142,17 +139,16 @@ def screenshot(rrd, png, wait=35.0, size=(1600, 1000), when=None, chromium=None)
 
 
 def main(argv=None):
-    """Command line: ``screenshot_rrd.py RRD PNG [--wait S] [--size WxH] [--when MM]``."""
+    """Command line: ``screenshot_rrd.py RRD PNG [--wait S] [--size WxH] [--chromium PATH]``."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("rrd")
     ap.add_argument("png")
     ap.add_argument("--wait", type=float, default=35.0)
     ap.add_argument("--size", default="1600x1000")
-    ap.add_argument("--when", default=None, help="TIMELINE@TIME for the cursor, e.g. travel_um@0")
     ap.add_argument("--chromium", default=None)
     a = ap.parse_args(argv)
     w, h = (int(v) for v in a.size.lower().split("x"))
-    url = screenshot(a.rrd, a.png, a.wait, (w, h), a.when, a.chromium)
+    url = screenshot(a.rrd, a.png, a.wait, (w, h), a.chromium)
     print(f"{a.png}  ({url})")
 
 
