@@ -21,6 +21,7 @@ import base64
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -69,13 +70,21 @@ def _cdp(ws_url: str, method: str, params: dict | None = None, timeout: float = 
 
 
 def _stop(proc: subprocess.Popen) -> None:
-    if proc.poll() is None:
-        proc.terminate()
+    """Stop ``proc`` and its children: it leads its own process group (``start_new_session``).
+
+    ``python -m rerun`` runs the viewer binary as a child, which outlives a
+    terminated wrapper; the group id is the wrapper's own pid.
+    """
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
         try:
             proc.wait(10)
+            return
         except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+            continue
 
 
 def screenshot(rrd, png, wait=35.0, size=(1600, 1000), chromium=None):
@@ -97,6 +106,7 @@ def screenshot(rrd, png, wait=35.0, size=(1600, 1000), chromium=None):
         stdout=viewer_log,
         stderr=subprocess.STDOUT,
         env={**os.environ, "BROWSER": "true"},
+        start_new_session=True,
     )  # fmt: skip
     browser = None
     try:
@@ -113,6 +123,7 @@ def screenshot(rrd, png, wait=35.0, size=(1600, 1000), chromium=None):
             ],
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
+            start_new_session=True,
         )  # fmt: skip
         pages = json.loads(_wait_http(f"http://{HOST}:{cdp_port}/json/list", 30))
         page = next(p for p in pages if p.get("type") == "page")
