@@ -164,14 +164,12 @@ class EndCondition:
         residual divided by ``max(1, scale)`` with their tolerance.
         """
         links = np.real(links)
-        theta = np.sqrt(_quat.dot3(links, links))
-        total = 0.0
-        if self.kind == "clamped":
-            total += float(np.sqrt(np.sum(self.target**2))) * self._h_ref
-        for beta, off, order in self._points:
-            beta = beta[:, 0]
+        theta = np.sqrt(_quat.dot3(links, links)).tolist()
+        total = self._target_scale
+        # Python floats: a window of 3 or 4 links (numpy calls would cost more).
+        for abs_beta, off, order in self._abs_points:
             th = theta[off : off + 3]
-            s = [float(np.sum(np.abs(beta[k]) * th)) for k in range(1, order + 1)]
+            s = [sum(bk * x for bk, x in zip(row, th, strict=True)) for row in abs_beta]
             scale = s[0]
             if order >= 2:
                 scale = s[1] + s[0] ** 2
@@ -179,3 +177,17 @@ class EndCondition:
                 scale = s[2] + 3.0 * s[0] * (s[1] + s[0] ** 2) + s[0] ** 3
             total += scale
         return total
+
+    @functools.cached_property
+    def _target_scale(self) -> float:
+        if self.kind != "clamped":
+            return 0.0
+        return float(np.sqrt(np.sum(self.target**2))) * self._h_ref
+
+    @functools.cached_property
+    def _abs_points(self):
+        """``|beta^(k)|`` (k = 1..order, as lists), link offset and order of each point."""
+        return [
+            (np.abs(beta[1 : order + 1, 0]).tolist(), off, order)
+            for beta, off, order in self._points
+        ]

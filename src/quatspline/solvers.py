@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg.lapack import dgbsv
 
-from quatspline import _fastfit, _quat, _sweep
+from quatspline import _endrows, _fastfit, _quat, _sweep
 from quatspline._so3poly import LinkFunctions
 from quatspline.boundary import EndCondition
 from quatspline.errors import ConvergenceError
@@ -264,13 +264,20 @@ def _residual_vector(controls, data, a, b, start, end):
     return np.concatenate([rs, r.ravel(), re])
 
 
-def _residual_from_state(state, start, end):
-    """:func:`_residual_vector` at the controls of a :class:`quatspline._fastfit.State`."""
-    q = state.qc.T
+def _residual_from_state(state, start, end, ends=None):
+    """:func:`_residual_vector` at the controls of a :class:`quatspline._fastfit.State`.
+
+    ``ends``: the end rows at these controls (:meth:`quatspline._endrows.EndRows.evaluate`),
+    or None to evaluate the end residuals here.
+    """
     f = np.empty(3 * state.residual[0].size + 6)
-    f[:3] = start.residual(q[None, : start.width])[0]
+    if ends is None:
+        q = state.qc.T
+        f[:3] = start.residual(q[None, : start.width])[0]
+        f[-3:] = end.residual(q[None, -end.width :])[0]
+    else:
+        f[:3], f[-3:] = ends[0], ends[1]
     state.residual_flat(f[3:-3])
-    f[-3:] = end.residual(q[None, -end.width :])[0]
     return f
 
 
@@ -279,10 +286,13 @@ def _bandwidth(start, end, m):
     return 3 * max(1, int(start.depends.max()), int(m - 1 - end_cols.min())) + 2
 
 
-def _write_end_rows(ab, band, controls, start, end):
+def _write_end_rows(ab, band, controls, start, end, ends=None):
     m = controls.shape[0]
-    js = _end_rows(start, controls[: start.width])
-    je = _end_rows(end, controls[-end.width :])
+    if ends is None:
+        js = _end_rows(start, controls[: start.width])
+        je = _end_rows(end, controls[-end.width :])
+    else:
+        js, je = ends[2], ends[3]
     for rows, cols, jac in ((0, start.depends, js), (m - 1, m - end.width + end.depends, je)):
         r = 3 * rows + np.arange(3)[:, None, None]
         c = 3 * cols[None, :, None] + np.arange(3)[None, None, :]
@@ -316,14 +326,15 @@ def _banded_system(controls, data, a, b, start, end, residual):
     return ab, band
 
 
-def _banded_system_from_state(state, start, end, left_jr_inv=True):
+def _banded_system_from_state(state, start, end, left_jr_inv=True, ends=None):
     """:func:`_banded_system` at the controls of a :class:`quatspline._fastfit.State`.
 
     Returns a Fortran-ordered band (``gbsv`` works on it in place) whose rows
     ``0 .. band - 1``, the fill-in space of the LU factorisation, are not set.
     With ``left_jr_inv=False`` block row ``i + 1`` is multiplied by
     ``J_r(r_i)``, which leaves the Newton step unchanged
-    (:meth:`quatspline._fastfit.State.blocks`).
+    (:meth:`quatspline._fastfit.State.blocks`). ``ends`` as in
+    :func:`_residual_from_state`.
     """
     m = state.qc.shape[1]
     band = _bandwidth(start, end, m)
@@ -333,7 +344,7 @@ def _banded_system_from_state(state, start, end, left_jr_inv=True):
     # Every step writes the same entries, so the others stay zero.
     ab = state.workspace("band", shape, zeros=True)
     state.write_blocks(ab, band, left_jr_inv)
-    _write_end_rows(ab, band, state.qc.T, start, end)
+    _write_end_rows(ab, band, state.qc.T, start, end, ends)
     ab_f = state.workspace("band_f", shape[::-1]).T
     ab_f[band:] = ab[band:]  # rows 0..band-1: gbsv's fill-in space, need not be set
     return ab_f, band
@@ -351,13 +362,21 @@ def _state_links(state, lo, hi):
     return np.stack([c[lo:hi] for c in state.links], axis=1)
 
 
-def _measure(state, f, start, end):
-    """(max over all equations, max interpolation angle) of the residual vector ``f``."""
+def _measure(state, f, start, end, ends=None):
+    """(max over all equations, max interpolation angle) of the residual vector ``f``.
+
+    ``ends``: the end rows at the state's controls (their link windows), or None.
+    """
     r = f[3:-3]
     interp = float(np.sqrt(np.max(r[0::3] ** 2 + r[1::3] ** 2 + r[2::3] ** 2))) if r.size else 0.0
     m = state.link_t2.size
-    es = _end_measure(start, f[:3], lambda: _state_links(state, 0, start.link_width))
-    ee = _end_measure(end, f[-3:], lambda: _state_links(state, m - end.link_width, m))
+    if ends is None or ends[4] is None:
+        ws = lambda: _state_links(state, 0, start.link_width)  # noqa: E731
+        we = lambda: _state_links(state, m - end.link_width, m)  # noqa: E731
+    else:
+        ws, we = (lambda: ends[4]), (lambda: ends[5])
+    es = _end_measure(start, f[:3], ws)
+    ee = _end_measure(end, f[-3:], we)
     return max(interp, es, ee), interp
 
 
@@ -380,15 +399,18 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
     floor), else :class:`ConvergenceError` is raised.
     """
     fit = _fastfit.Interpolation(data, a, b)
+    end_rows = _endrows.EndRows(start, end)
     state = fit.state(np.asarray(controls, dtype=float).T)
-    f = _residual_from_state(state, start, end)
-    meas, interp = _measure(state, f, start, end)
+    # End residuals and Jacobian rows together: one kernel pass per trial point.
+    ends = end_rows.evaluate(state.qc.T)
+    f = _residual_from_state(state, start, end, ends)
+    meas, interp = _measure(state, f, start, end, ends)
     history = [meas]
     for it in range(1, max_iter + 1):
         if history[-1] <= tol:
             return SolveResult(state.qc.T.copy(), it - 1, history)
         # Interpolation rows without their left factor J_r^-1(r_i): same step.
-        ab, band = _banded_system_from_state(state, start, end, left_jr_inv=False)
+        ab, band = _banded_system_from_state(state, start, end, left_jr_inv=False, ends=ends)
         _, _, dx, info = dgbsv(band, band, ab, -f, overwrite_ab=True)
         if info != 0 or not np.all(np.isfinite(dx)):
             why = (
@@ -415,7 +437,8 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
                     residual=history[-1],
                     history=history,
                 )
-            f_trial = _residual_from_state(trial, start, end)
+            ends_trial = end_rows.evaluate(trial.qc.T)
+            f_trial = _residual_from_state(trial, start, end, ends_trial)
             if _norm(f_trial) < norm0:
                 break
             step *= 0.5
@@ -431,8 +454,8 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
                 residual=history[-1],
                 history=history,
             )
-        state, f = trial, f_trial
-        meas, interp = _measure(state, f, start, end)
+        state, f, ends = trial, f_trial, ends_trial
+        meas, interp = _measure(state, f, start, end, ends)
         history.append(meas)
     q = state.qc.T.copy()
     if history[-1] <= tol:

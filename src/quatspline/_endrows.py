@@ -1,0 +1,168 @@
+r"""Residuals and Jacobians of both end conditions of a Newton step, at once.
+
+:class:`EndRows` gives, for control points ``q_{-1} .. q_n`` (scalar-last,
+``(n + 2, 4)``), the start and end residuals of
+:class:`quatspline.boundary.EndCondition` and their Jacobian rows for the
+right perturbation ``q_c <- q_c exp(x_c)``:
+
+* ``"paper"``: ``r = log(T^{-1} q)``, Jacobian ``J_r^{-1}(r)`` (analytic), on
+  Python floats (one quaternion per end: numpy calls would cost more than
+  the arithmetic);
+* derivative conditions (natural, clamped, not-a-knot): the complex step,
+  as in :func:`quatspline.solvers._end_rows`, but both ends, every
+  evaluation point and the unperturbed window go through one pass of the
+  reference kernel (:func:`quatspline._kernel.evaluate`), so a Newton step
+  pays the numpy call overhead once, not once per end, point and use.
+  Batch element 0 of each end is the unperturbed window: its real part is
+  the residual (the complex-step value, equal to the real evaluation to
+  rounding), the others' imaginary parts the Jacobian.
+
+Rotation vectors in rad; end residuals in units of the end spacing
+(:mod:`quatspline.boundary`).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+from quatspline import _kernel, _quat
+from quatspline.boundary import EndCondition
+
+__all__ = ["EndRows"]
+
+_COMPLEX_STEP = 1e-30
+_SMALL = 1e-6  # series threshold of quatspline._quat
+
+
+def _log_float(x, y, z, w):
+    """Shortest-arc log of one quaternion on Python floats (as :func:`quatspline._quat.log`)."""
+    if w < 0.0:
+        x, y, z, w = -x, -y, -z, -w
+    s2 = x * x + y * y + z * z
+    if s2 < _SMALL * (w * w):
+        y2 = s2 / (w * w)
+        f = (2.0 / w) * (1.0 - y2 / 3.0 + y2 * y2 / 5.0 - y2 * y2 * y2 / 7.0)
+    else:
+        s = math.sqrt(s2)
+        f = 2.0 * math.atan2(s, w) / s
+    return x * f, y * f, z * f
+
+
+def _jr_inv_float(v):
+    """``J_r^{-1}(v)`` (3, 3) as :func:`quatspline._quat.right_jacobian_inv`."""
+    x, y, z = v
+    t2 = x * x + y * y + z * z
+    if t2 < _SMALL:
+        c = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
+    else:
+        t = math.sqrt(t2)
+        c = 1.0 / t2 - (1.0 + math.cos(t)) / (2.0 * t * math.sin(t))
+    # I + K / 2 + c K^2 with K = [v]x and K^2 = v v^T - t2 I.
+    d = 1.0 - c * t2
+    return np.array(
+        [
+            [d + c * x * x, -0.5 * z + c * x * y, 0.5 * y + c * x * z],
+            [0.5 * z + c * x * y, d + c * y * y, -0.5 * x + c * y * z],
+            [-0.5 * y + c * x * z, 0.5 * x + c * y * z, d + c * z * z],
+        ]
+    )
+
+
+@functools.lru_cache(maxsize=8)
+def _step_factors(width, deps_start, deps_end):
+    """``exp(i h e)`` (2 ends, 1 + 3 deps, width, 4); element 0 of each end the identity."""
+    factors = []
+    for deps in (deps_start, deps_end):
+        deps = np.array(deps)
+        pert = np.zeros((deps.size, 3, width, 3))
+        pert[np.arange(deps.size), :, deps, :] = np.eye(3)[None] * _COMPLEX_STEP
+        f = _quat.exp(1j * pert.reshape(-1, width, 3))  # (3 deps, width, 4)
+        ident = np.zeros((1, width, 4), dtype=complex)
+        ident[..., 3] = 1.0
+        factors.append(np.concatenate([ident, f]))
+    out = np.stack(factors)
+    out.setflags(write=False)
+    return out
+
+
+class EndRows:
+    """Both end conditions' residuals and Jacobian rows at given control points.
+
+    Parameters
+    ----------
+    start, end : EndCondition
+        The conditions at ``T_0`` and ``T_{n-1}`` (the same kind).
+    """
+
+    def __init__(self, start: EndCondition, end: EndCondition):
+        if start.kind != end.kind:
+            raise ValueError(f"end conditions of different kinds: {start.kind!r}, {end.kind!r}")
+        self.start, self.end = start, end
+        self.kind = start.kind
+        if self.kind == "paper":
+            self._targets = [tuple(float(v) for v in c.target) for c in (start, end)]
+            return
+        w = start.width
+        self._width = w
+        self._factors = _step_factors(w, tuple(start.depends), tuple(end.depends))
+        self._batch = self._factors.shape[1]
+        # Evaluation points: (offset, basis derivatives) per end; all of one order.
+        points = [cond._points for cond in (start, end)]
+        self._order = points[0][0][2]
+        self._offsets = [[off for _, off, _ in p] for p in points]
+        nb = self._batch
+        beta = [np.repeat(bt, nb, axis=1) for p in points for bt, _, _ in p]
+        self._beta = np.concatenate(beta, axis=1)  # (order + 1, 2 P B, 3)
+        self._npoints = len(points[0])
+        self._h_ref = np.array([start._h_ref, end._h_ref])
+        if self.kind == "clamped":
+            self._target_h = np.stack([start.target * start._h_ref, end.target * end._h_ref])
+
+    def evaluate(self, controls):
+        """``(res_start, res_end, jac_start, jac_end, links_start, links_end)``.
+
+        Residuals (3,); Jacobians (3, len(depends), 3) as
+        :func:`quatspline.solvers._end_rows`; links: the real link window
+        (``link_width``, 3) of each end (None for ``"paper"``), for
+        :meth:`EndCondition.scale_links`.
+        """
+        q = controls
+        if self.kind == "paper":
+            out = []
+            for pos, (tx, ty, tz, tw) in zip((0, -1), self._targets, strict=True):
+                x, y, z, w = (float(v) for v in q[pos])
+                # conj(T) q
+                r = _log_float(
+                    tw * x - tx * w - ty * z + tz * y,
+                    tw * y + tx * z - ty * w - tz * x,
+                    tw * z - tx * y + ty * x - tz * w,
+                    tw * w + tx * x + ty * y + tz * z,
+                )
+                out.append((np.array(r), _jr_inv_float(r)[:, None, :]))
+            (rs, js), (re, je) = out
+            return rs, re, js, je, None, None
+        w = self._width
+        wins = np.stack([q[:w], q[-w:]])[:, None]  # (2, 1, w, 4)
+        stepped = _quat.mul(wins, self._factors)  # (2, B, w, 4) complex
+        links = _quat.log(_quat.mul(_quat.conj(stepped[..., :-1, :]), stepped[..., 1:, :]))
+        lk = np.concatenate(
+            [links[s, :, off : off + 3] for s in range(2) for off in self._offsets[s]]
+        )  # (2 P B, 3, 3)
+        t2 = _quat.dot3(lk, lk)
+        q_prev = np.zeros((lk.shape[0], 4), dtype=lk.dtype)  # unused: rates only
+        _, derivs = _kernel.evaluate(q_prev, lk, t2, self._beta, self._order, rotation=False)
+        v = derivs[self._order - 1].reshape(2, self._npoints, self._batch, 3)
+        if self.kind == "natural":
+            res = v[:, 0]
+        elif self.kind == "clamped":
+            res = v[:, 0] - self._target_h[:, None, :]
+        else:  # not-a-knot: jerk left minus right of the inner knot
+            res = np.stack([v[0, 0] - v[0, 1], v[1, 1] - v[1, 0]])
+        vals = np.real(res[:, 0])
+        jac = np.imag(res[:, 1:]) / _COMPLEX_STEP  # (2, 3 deps, 3 comps)
+        jac = jac.reshape(2, -1, 3, 3).transpose(0, 3, 1, 2)  # (2, 3 comps, deps, 3 dirs)
+        real_links = np.real(links[:, 0])
+        return vals[0], vals[1], jac[0], jac[1], real_links[0], real_links[1]
