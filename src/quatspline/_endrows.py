@@ -23,12 +23,11 @@ Rotation vectors in rad; end residuals in units of the end spacing
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
 
-from quatspline import _kernel, _quat
+from quatspline import _fastfit, _kernel, _quat
 from quatspline.boundary import EndCondition
 
 __all__ = ["EndRows"]
@@ -71,23 +70,6 @@ def _jr_inv_float(v):
     )
 
 
-@functools.lru_cache(maxsize=8)
-def _step_factors(width, deps_start, deps_end):
-    """``exp(i h e)`` (2 ends, 1 + 3 deps, width, 4); element 0 of each end the identity."""
-    factors = []
-    for deps in (deps_start, deps_end):
-        deps = np.array(deps)
-        pert = np.zeros((deps.size, 3, width, 3))
-        pert[np.arange(deps.size), :, deps, :] = np.eye(3)[None] * _COMPLEX_STEP
-        f = _quat.exp(1j * pert.reshape(-1, width, 3))  # (3 deps, width, 4)
-        ident = np.zeros((1, width, 4), dtype=complex)
-        ident[..., 3] = 1.0
-        factors.append(np.concatenate([ident, f]))
-    out = np.stack(factors)
-    out.setflags(write=False)
-    return out
-
-
 class EndRows:
     """Both end conditions' residuals and Jacobian rows at given control points.
 
@@ -107,8 +89,8 @@ class EndRows:
             return
         w = start.width
         self._width = w
-        self._factors = _step_factors(w, tuple(start.depends), tuple(end.depends))
-        self._batch = self._factors.shape[1]
+        self._deps = [cond.depends.tolist() for cond in (start, end)]
+        self._batch = 1 + 3 * len(self._deps[0])
         # Evaluation points: (offset, basis derivatives) per end; all of one order.
         points = [cond._points for cond in (start, end)]
         self._order = points[0][0][2]
@@ -120,6 +102,28 @@ class EndRows:
         self._h_ref = np.array([start._h_ref, end._h_ref])
         if self.kind == "clamped":
             self._target_h = np.stack([start.target * start._h_ref, end.target * end._h_ref])
+
+    def _stepped_links(self, real_links):
+        """Links (2 ends, B, w - 1, 3) of the complex-stepped windows, to first order in h.
+
+        Batch element 0: the links; element ``1 + 3 a + d``: control ``deps[a]``
+        moved to ``q exp(i h e_d)``. With ``d Omega_j = J_r^-1(Omega_j)
+        (x_{j+1} - R(D_j)^T x_j)`` and ``J_r^-1(Omega) R(D)^T = J_r^-1(Omega)^T``,
+        control ``p`` moves link ``p - 1`` by ``J_r^-1 e`` and link ``p`` by
+        ``-J_r^-1^T e``: exactly what the complex step of the log gives
+        (its imaginary part is linear in h = 1e-30).
+        """
+        jinv = _quat.right_jacobian_inv(real_links)  # (2, w - 1, 3 comp, 3 dir)
+        nlinks = real_links.shape[1]
+        imag = np.zeros((2, self._batch, nlinks, 3))
+        for side in range(2):
+            for a, p in enumerate(self._deps[side]):
+                rows = slice(1 + 3 * a, 4 + 3 * a)  # directions d = 0, 1, 2
+                if p >= 1:
+                    imag[side, rows, p - 1] = jinv[side, p - 1].T  # [d, comp]
+                if p <= nlinks - 1:
+                    imag[side, rows, p] = -jinv[side, p]  # [d, comp] = -J^-1[d, comp]
+        return real_links[:, None] + (1j * _COMPLEX_STEP) * imag
 
     def evaluate(self, controls):
         """``(res_start, res_end, jac_start, jac_end, links_start, links_end)``.
@@ -145,9 +149,8 @@ class EndRows:
             (rs, js), (re, je) = out
             return rs, re, js, je, None, None
         w = self._width
-        wins = np.stack([q[:w], q[-w:]])[:, None]  # (2, 1, w, 4)
-        stepped = _quat.mul(wins, self._factors)  # (2, B, w, 4) complex
-        links = _quat.log(_quat.mul(_quat.conj(stepped[..., :-1, :]), stepped[..., 1:, :]))
+        real_links = np.stack([_fastfit.link_vectors(q[:w]), _fastfit.link_vectors(q[-w:])])
+        links = self._stepped_links(real_links)
         lk = np.concatenate(
             [links[s, :, off : off + 3] for s in range(2) for off in self._offsets[s]]
         )  # (2 P B, 3, 3)
@@ -164,5 +167,4 @@ class EndRows:
         vals = np.real(res[:, 0])
         jac = np.imag(res[:, 1:]) / _COMPLEX_STEP  # (2, 3 deps, 3 comps)
         jac = jac.reshape(2, -1, 3, 3).transpose(0, 3, 1, 2)  # (2, 3 comps, deps, 3 dirs)
-        real_links = np.real(links[:, 0])
         return vals[0], vals[1], jac[0], jac[1], real_links[0], real_links[1]

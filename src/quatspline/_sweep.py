@@ -65,3 +65,15 @@ def sweep(q, data, a, b):
         step_next = _log(_mul(_conj(q[c]), q[c + 1]))
         x = _mul(_mul(_conj(q[c - 1]), data[i]), _exp(step_next, -b[i]))
         q[c] = _mul(q[c - 1], _exp(_log(x), 1.0 / a[i]))
+
+
+def paper_end_controls(data):
+    """End controls of the paper's eq. (17), (19) from data quaternions (n, 4).
+
+    ``q_{-1} = Q_0 (Q_0^-1 Q_1)^-1`` and ``q_n = Q_{n-1} (Q_{n-2}^-1 Q_{n-1})``
+    (shortest arcs), as tuples.
+    """
+    first, second, second_last, last = (tuple(data[k].tolist()) for k in (0, 1, -2, -1))
+    q_start = _mul(first, _exp(_log(_mul(_conj(first), second)), -1.0))
+    q_end = _mul(last, _exp(_log(_mul(_conj(second_last), last)), 1.0))
+    return q_start, q_end

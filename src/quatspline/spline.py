@@ -25,6 +25,7 @@ from quatspline import (
     _kernel,
     _quat,
     _rotation,
+    _sweep,
     _validate,
     spline_file,
 )
@@ -54,9 +55,10 @@ CURVE_TOL = 1e-12
 _SHORTEST_ARC_STEPS = 0.5 * np.pi
 
 
-def _solve_newton(data, a, b, start, end, tol, max_iter):
+def _solve_newton(data, a, b, start, end, tol, max_iter, guess=None):
     """Shortest-arc banded Newton; where it gives up, free-link Newton (links beyond pi).
 
+    ``guess``: the initial controls (default: :func:`quatspline._freelink.initial_state`).
     Returns the solve result and the links (None: shortest arcs of the controls).
     """
     steps = _fastfit.relative_angles(data[:-1], data[1:])
@@ -64,7 +66,8 @@ def _solve_newton(data, a, b, start, end, tol, max_iter):
         first = ConvergenceError("skipped: data steps above 90 degrees", iterations=0)
     else:
         try:
-            guess = _freelink.initial_state(data)[0]
+            if guess is None:
+                guess = _freelink.initial_state(data)[0]
             return newton(guess, data, a, b, start, end, tol, max_iter), None
         except ConvergenceError as err:
             first = err
@@ -287,10 +290,7 @@ class QuaternionBSpline:
         a, b = interpolation_weights(self._coeffs)
 
         # Paper eq. (17), (19): reflect the first and last data steps.
-        q_start = _quat.mul(
-            data[0], _quat.exp(_quat.log(_quat.mul(_quat.conj(data[0]), data[1])), -1.0)
-        )
-        q_end = _quat.mul(data[-1], _quat.exp(_quat.log(_quat.mul(_quat.conj(data[-2]), data[-1]))))
+        q_start, q_end = (np.array(q) for q in _sweep.paper_end_controls(data))
         start, end = (
             EndCondition(boundary, side, self._coeffs, self._h, target)
             for side, target in (
@@ -302,7 +302,11 @@ class QuaternionBSpline:
             result = fixed_point(data, a, b, q_start, q_end, self.tol, self.max_iter)
             links = None
         else:
-            result, links = _solve_newton(data, a, b, start, end, self.tol, self.max_iter)
+            # Initial guess q_c = Q_c with the paper's end controls (what scipy assumes).
+            guess = np.concatenate([q_start[None], data, q_end[None]])
+            result, links = _solve_newton(
+                data, a, b, start, end, self.tol, self.max_iter, guess=guess
+            )
         self.iterations = result.iterations
         self.residual_history = result.history
         self.converged = result.converged
@@ -333,13 +337,23 @@ class QuaternionBSpline:
             links = _fastfit.link_vectors(q)
         links = np.array(links, dtype=float)
         self._controls, self._links = q, links
-        nseg = self._h.size
-        # Read-only views: segment i uses q_{i-1} (array position i) and links i, i+1, i+2.
-        self._seg_prev = q[:nseg]
-        self._seg_links = sliding_window_view(links, 3, axis=0).transpose(0, 2, 1)
-        self._seg_theta2 = sliding_window_view(_quat.dot3(links, links), 3)
         self._fast = SegmentTable.from_controls(self.times, self._coeffs, q, links)
-        self.__dict__.pop("_rows", None)  # the point-query rows follow the table
+        for name in ("_rows", "_seg_prev", "_seg_links", "_seg_theta2"):
+            self.__dict__.pop(name, None)  # derived from the controls when first used
+
+    # Read-only views for the reference kernel: segment i uses q_{i-1} (array
+    # position i) and links i, i+1, i+2.
+    @functools.cached_property
+    def _seg_prev(self) -> np.ndarray:
+        return self._controls[: self._h.size]
+
+    @functools.cached_property
+    def _seg_links(self) -> np.ndarray:
+        return sliding_window_view(self._links, 3, axis=0).transpose(0, 2, 1)
+
+    @functools.cached_property
+    def _seg_theta2(self) -> np.ndarray:
+        return sliding_window_view(_quat.dot3(self._links, self._links), 3)
 
     def save(self, path, metadata: dict | None = None) -> None:
         """Write the spline to a JSON file (format: :mod:`quatspline.spline_file`).

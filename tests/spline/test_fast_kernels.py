@@ -85,6 +85,33 @@ def _end_conditions(boundary, w0, w1, q, coeffs, h):
     )
 
 
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("boundary,w0,w1", NEWTON_CASES)
+def test_end_rows_match_reference(boundary, w0, w1, kind):
+    # Both ends in one pass (_endrows) against the reference residual and complex step.
+    from quatspline._endrows import EndRows
+    from quatspline.solvers import _end_rows
+
+    t, data, coeffs, a, b = _problem(12, 6, 0.25)
+    q = _controls(data, kind, 7)
+    targets = _controls(data, "perturbed", 8)
+    start, end = _end_conditions(boundary, w0, w1, targets, coeffs, np.diff(t))
+    rs, re, js, je, ls, le = EndRows(start, end).evaluate(q)
+    for cond, res, jac, window in (
+        (start, rs, js, q[: start.width]),
+        (end, re, je, q[-end.width :]),
+    ):
+        np.testing.assert_allclose(res, cond.residual(window[None])[0], rtol=0, atol=2e-14)
+        ref = _end_rows(cond, window)
+        assert jac.shape == ref.shape
+        np.testing.assert_allclose(jac, ref, rtol=0, atol=1e-12 * max(1.0, np.max(np.abs(ref))))
+    if boundary == "paper":
+        assert ls is None and le is None
+    else:
+        np.testing.assert_allclose(ls, link_vectors(q[: start.width]), rtol=0, atol=2e-15)
+        np.testing.assert_allclose(le, link_vectors(q[-end.width :]), rtol=0, atol=2e-15)
+
+
 @pytest.mark.parametrize("boundary,w0,w1", NEWTON_CASES)
 def test_banded_system_and_residual_vector_match_reference(boundary, w0, w1):
     t, data, coeffs, a, b = _problem(12, 4, 0.25)
