@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from quatspline import _fastfit, _kernel, _quat
+from quatspline import _kernel, _quat
 from quatspline.boundary import EndCondition
 
 __all__ = ["EndRows"]
@@ -61,12 +61,22 @@ def _jr_inv_float(v):
         c = 1.0 / t2 - (1.0 + math.cos(t)) / (2.0 * t * math.sin(t))
     # I + K / 2 + c K^2 with K = [v]x and K^2 = v v^T - t2 I.
     d = 1.0 - c * t2
-    return np.array(
-        [
-            [d + c * x * x, -0.5 * z + c * x * y, 0.5 * y + c * x * z],
-            [0.5 * z + c * x * y, d + c * y * y, -0.5 * x + c * y * z],
-            [-0.5 * y + c * x * z, 0.5 * x + c * y * z, d + c * z * z],
-        ]
+    return [
+        [d + c * x * x, -0.5 * z + c * x * y, 0.5 * y + c * x * z],
+        [0.5 * z + c * x * y, d + c * y * y, -0.5 * x + c * y * z],
+        [-0.5 * y + c * x * z, 0.5 * x + c * y * z, d + c * z * z],
+    ]
+
+
+def _conj_mul(p, q):
+    """``p^-1 q`` of unit quaternions given as sequences (scalar-last)."""
+    px, py, pz, pw = p
+    qx, qy, qz, qw = q
+    return (
+        pw * qx - px * qw - py * qz + pz * qy,
+        pw * qy + px * qz - py * qw - pz * qx,
+        pw * qz - px * qy + py * qx - pz * qw,
+        pw * qw + px * qx + py * qy + pz * qz,
     )
 
 
@@ -103,7 +113,7 @@ class EndRows:
         if self.kind == "clamped":
             self._target_h = np.stack([start.target * start._h_ref, end.target * end._h_ref])
 
-    def _stepped_links(self, real_links):
+    def _stepped_links(self, real_links, jinv):
         """Links (2 ends, B, w - 1, 3) of the complex-stepped windows, to first order in h.
 
         Batch element 0: the links; element ``1 + 3 a + d``: control ``deps[a]``
@@ -113,7 +123,7 @@ class EndRows:
         ``-J_r^-1^T e``: exactly what the complex step of the log gives
         (its imaginary part is linear in h = 1e-30).
         """
-        jinv = _quat.right_jacobian_inv(real_links)  # (2, w - 1, 3 comp, 3 dir)
+        # jinv: J_r^-1 of each link (2, w - 1, 3 comp, 3 dir).
         nlinks = real_links.shape[1]
         imag = np.zeros((2, self._batch, nlinks, 3))
         for side in range(2):
@@ -137,20 +147,20 @@ class EndRows:
         if self.kind == "paper":
             out = []
             for pos, (tx, ty, tz, tw) in zip((0, -1), self._targets, strict=True):
-                x, y, z, w = (float(v) for v in q[pos])
-                # conj(T) q
-                r = _log_float(
-                    tw * x - tx * w - ty * z + tz * y,
-                    tw * y + tx * z - ty * w - tz * x,
-                    tw * z - tx * y + ty * x - tz * w,
-                    tw * w + tx * x + ty * y + tz * z,
-                )
-                out.append((np.array(r), _jr_inv_float(r)[:, None, :]))
+                r = _log_float(*_conj_mul((tx, ty, tz, tw), q[pos].tolist()))
+                out.append((np.array(r), np.array(_jr_inv_float(r))[:, None, :]))
             (rs, js), (re, je) = out
             return rs, re, js, je, None, None
         w = self._width
-        real_links = np.stack([_fastfit.link_vectors(q[:w]), _fastfit.link_vectors(q[-w:])])
-        links = self._stepped_links(real_links)
+        # The windows' links and their J_r^-1 on Python floats (3 or 4 links per end).
+        rows = q[:w].tolist(), q[-w:].tolist()
+        link_list = [
+            [_log_float(*_conj_mul(p, r)) for p, r in zip(win[:-1], win[1:], strict=True)]
+            for win in rows
+        ]
+        real_links = np.array(link_list)
+        jinv = np.array([[_jr_inv_float(v) for v in side] for side in link_list])
+        links = self._stepped_links(real_links, jinv)
         lk = np.concatenate(
             [links[s, :, off : off + 3] for s in range(2) for off in self._offsets[s]]
         )  # (2 P B, 3, 3)
