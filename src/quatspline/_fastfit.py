@@ -232,7 +232,7 @@ class State:
         ``ab[2 * band + 3 * (1 - j) + k - c, 3 * (i + j) + c]`` (LAPACK
         ``gbsv`` layout; ``ab`` may be C- or Fortran-ordered). The blocks are
         those documented in ``quatspline.solvers._interpolation_blocks``;
-        ``left_jr_inv`` as in :meth:`blocks`.
+        ``left_jr_inv`` as in :meth:`blocks`. Returns the blocks (:meth:`blocks`).
         """
         n = self._a.size
         if ab.shape[0] < 3 * band + 1 or band < 5 or ab.shape[1] != 3 * (n + 2):
@@ -244,6 +244,7 @@ class State:
             # 2 band + 3 (1 - j) - 2 >= 0 (band >= 5) and 3 (n - 1 + j) + 2 < 3 (n + 2).
             corner = ab[2 * band + 3 * (1 - j) :, 3 * j :]
             as_strided(corner, shape=(3, 3, n), strides=(s0, s1 - s0, 3 * s1))[...] = blocks[j]
+        return blocks
 
     def blocks(self, out=None, left_jr_inv=True):
         """Jacobian blocks ``[j][k, c, i] = d r_i[k] / d x_{i-1+j}[c]`` (rad per rad).

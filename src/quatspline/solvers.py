@@ -286,14 +286,16 @@ def _bandwidth(start, end, m):
     return 3 * max(1, int(start.depends.max()), int(m - 1 - end_cols.min())) + 2
 
 
-def _write_end_rows(ab, band, controls, start, end, ends=None):
+def _write_end_rows(ab, band, controls, start, end, ends=None, rows=None):
+    # ``rows``: block rows of the start and end condition (default first and last).
     m = controls.shape[0]
     if ends is None:
         js = _end_rows(start, controls[: start.width])
         je = _end_rows(end, controls[-end.width :])
     else:
         js, je = ends[2], ends[3]
-    for rows, cols, jac in ((0, start.depends, js), (m - 1, m - end.width + end.depends, je)):
+    row_s, row_e = (0, m - 1) if rows is None else rows
+    for rows, cols, jac in ((row_s, start.depends, js), (row_e, m - end.width + end.depends, je)):
         r = 3 * rows + np.arange(3)[:, None, None]
         c = 3 * cols[None, :, None] + np.arange(3)[None, None, :]
         ab[2 * band + r - c, np.broadcast_to(c, jac.shape)] = jac
@@ -326,7 +328,33 @@ def _banded_system(controls, data, a, b, start, end, residual):
     return ab, band
 
 
-def _banded_system_from_state(state, start, end, left_jr_inv=True, ends=None):
+#: Bandwidth of the permuted layout (:func:`permuted_rows`): block offsets -2..2.
+_PERMUTED_BAND = 8
+_K3 = np.arange(3)
+
+
+def permuted_rows(start: EndCondition) -> bool:
+    """Whether Newton orders the rows ``r_0, r_1, start, r_2, ..., end, r_{n-2}, r_{n-1}``.
+
+    Not-a-knot conditions span five control points: in the first and last
+    block rows they need bandwidth 14, in the third and third-last 8 (a row
+    permutation: the same Newton step, about three times less LU work).
+    """
+    return start.kind == "not-a-knot"
+
+
+def permute_residual(f):
+    """The residual vector (start, ``r_0 .. r_{n-1}``, end) in the :func:`permuted_rows` order."""
+    return np.concatenate([f[3:9], f[:3], f[9:-9], f[-3:], f[-9:-3]])
+
+
+def _put_block(ab, band, row, col, block):
+    r = 3 * row + _K3[:, None]
+    c = 3 * col + _K3[None, :]
+    ab[2 * band + r - c, c] = block
+
+
+def _banded_system_from_state(state, start, end, left_jr_inv=True, ends=None, permute=False):
     """:func:`_banded_system` at the controls of a :class:`quatspline._fastfit.State`.
 
     Returns a Fortran-ordered band (``gbsv`` works on it in place) whose rows
@@ -334,17 +362,30 @@ def _banded_system_from_state(state, start, end, left_jr_inv=True, ends=None):
     With ``left_jr_inv=False`` block row ``i + 1`` is multiplied by
     ``J_r(r_i)``, which leaves the Newton step unchanged
     (:meth:`quatspline._fastfit.State.blocks`). ``ends`` as in
-    :func:`_residual_from_state`.
+    :func:`_residual_from_state`. ``permute``: rows in the order of
+    :func:`permuted_rows` (solve with :func:`permute_residual` of the residual).
     """
     m = state.qc.shape[1]
-    band = _bandwidth(start, end, m)
+    band = _PERMUTED_BAND if permute else _bandwidth(start, end, m)
     shape = (3 * band + 1, 3 * m)
     # Assembled in C order (the blocks go along diagonals, i.e. rows), solved
     # in Fortran order; both buffers are reused over the steps of a solve.
     # Every step writes the same entries, so the others stay zero.
     ab = state.workspace("band", shape, zeros=True)
-    state.write_blocks(ab, band, left_jr_inv)
-    _write_end_rows(ab, band, state.qc.T, start, end, ends)
+    blocks = state.write_blocks(ab, band, left_jr_inv)
+    rows = None
+    if permute:
+        # Written as r_i in block row i + 1; move r_0, r_1 up one row and
+        # r_{n-2}, r_{n-1} down one, clearing the two blocks left behind.
+        n = m - 2
+        zero = np.zeros((3, 3))
+        _put_block(ab, band, 1, 0, zero)
+        _put_block(ab, band, m - 2, m - 1, zero)
+        for i, row in ((0, 0), (1, 1), (n - 2, m - 2), (n - 1, m - 1)):
+            for j in range(3):
+                _put_block(ab, band, row, i + j, blocks[j, :, :, i])
+        rows = (2, m - 3)
+    _write_end_rows(ab, band, state.qc.T, start, end, ends, rows)
     ab_f = state.workspace("band_f", shape[::-1]).T
     ab_f[band:] = ab[band:]  # rows 0..band-1: gbsv's fill-in space, need not be set
     return ab_f, band
@@ -406,12 +447,16 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
     f = _residual_from_state(state, start, end, ends)
     meas, interp = _measure(state, f, start, end, ends)
     history = [meas]
+    permute = permuted_rows(start)
     for it in range(1, max_iter + 1):
         if history[-1] <= tol:
             return SolveResult(state.qc.T.copy(), it - 1, history)
         # Interpolation rows without their left factor J_r^-1(r_i): same step.
-        ab, band = _banded_system_from_state(state, start, end, left_jr_inv=False, ends=ends)
-        _, _, dx, info = dgbsv(band, band, ab, -f, overwrite_ab=True)
+        ab, band = _banded_system_from_state(
+            state, start, end, left_jr_inv=False, ends=ends, permute=permute
+        )
+        rhs = permute_residual(f) if permute else f
+        _, _, dx, info = dgbsv(band, band, ab, -rhs, overwrite_ab=True)
         if info != 0 or not np.all(np.isfinite(dx)):
             why = (
                 f"singular Jacobian (LAPACK gbsv info={info})"
