@@ -61,9 +61,9 @@ def link_vectors(controls: np.ndarray) -> np.ndarray:
     return _quat.log(_quat.mul(_quat.conj(controls[..., :-1, :]), controls[..., 1:, :]))
 
 
-def _check_links(links, iterations, history):
-    angle = np.sqrt(_quat.dot3(links, links))
-    worst = float(np.max(angle)) if angle.size else 0.0
+def _check_links(link_t2, iterations, history):
+    # link_t2: squared link angles (rad^2).
+    worst = float(np.sqrt(np.max(link_t2))) if link_t2.size else 0.0
     if not np.isfinite(worst) or worst > MAX_LINK_ANGLE:
         raise ConvergenceError(
             f"diverged: a step between neighbouring control points reached {worst:.6g} rad "
@@ -126,6 +126,7 @@ def fixed_point(data, a, b, start, end, tol, max_iter=None):
     adaptive = max_iter is None
     budget = FIXED_POINT_SWEEPS if adaptive else max_iter
     q = np.concatenate([start[None], data, end[None]])
+    fit = _fastfit.Interpolation(data, a, b)
     history = [_max_angle(interpolation_residual(q, data, a, b))]
     q_list = [tuple(r) for r in q.tolist()]
     data_list = [tuple(r) for r in data.tolist()]
@@ -143,10 +144,12 @@ def fixed_point(data, a, b, start, end, tol, max_iter=None):
         sweep += 1
         _sweep.sweep(q_list, data_list, a_list, b_list)
         q = np.array(q_list)
-        links = link_vectors(q)
-        res = _max_angle(interpolation_residual(q, data, a, b))
+        # Links and residuals by the column-wise kernels (as Newton's).
+        state = fit.state(q.T)
+        rx, ry, rz = state.residual
+        res = float(np.sqrt(np.max(rx * rx + ry * ry + rz * rz)))
         history.append(res)
-        _check_links(links, sweep, history)
+        _check_links(state.link_t2, sweep, history)
         # No new minimum in a whole window: the iteration does not contract.
         if sweep > _STALL_WINDOW and min(history[-_STALL_WINDOW:]) >= min(history[:-_STALL_WINDOW]):
             raise ConvergenceError(

@@ -29,3 +29,27 @@ def test_scalar_sweep_equals_the_array_reference(n, seed, step):
     _sweep.sweep(mine, [tuple(x) for x in data.tolist()], a.tolist(), b.tolist())
     # Same operations in a different order: equal to a few ulps of O(1) components.
     np.testing.assert_allclose(np.array(mine), ref, rtol=0, atol=1e-14)
+
+
+def _helper_sweep(q, data, a, b):
+    # The sweep by _sweep's helper functions, one call per operation.
+    for i in range(len(data)):
+        c = i + 1
+        step = _sweep._log(_sweep._mul(_sweep._conj(q[c]), q[c + 1]))
+        x = _sweep._mul(_sweep._mul(_sweep._conj(q[c - 1]), data[i]), _sweep._exp(step, -b[i]))
+        q[c] = _sweep._mul(q[c - 1], _sweep._exp(_sweep._log(x), 1.0 / a[i]))
+
+
+@given(n=st.integers(3, 25), seed=st.integers(0, 1000), step=st.floats(1e-5, 0.5))
+def test_written_out_sweep_is_bitwise_the_helper_sweep(n, seed, step):
+    t, r = smooth_path(n, seed=seed, step=step)
+    data = r.as_quat() * np.where(np.arange(n) % 3 == 1, -1.0, 1.0)[:, None]
+    a, b = interpolation_weights(cumulative_basis(extend_knots(t)))
+    q = np.concatenate([data[:1], data, data[-1:]])
+    data_list = [tuple(x) for x in data.tolist()]
+    mine = [tuple(x) for x in q.tolist()]
+    ref = list(mine)
+    for _ in range(3):
+        _sweep.sweep(mine, data_list, a.tolist(), b.tolist())
+        _helper_sweep(ref, data_list, a.tolist(), b.tolist())
+    assert mine == ref
