@@ -44,6 +44,22 @@ _POINTS = {
 }
 
 
+def _basis_derivatives_at(coeffs, u, h):
+    """:func:`quatspline._kernel.basis_derivatives` at one point, on Python floats.
+
+    ``coeffs`` (3 lists of 4), local parameter ``u``, segment length ``h``;
+    returns ``[k][m]``, k = 0..3.
+    """
+    inv_h = 1.0 / h
+    out = [[], [], [], []]
+    for c0, c1, c2, c3 in coeffs:
+        out[0].append(c0 + u * (c1 + u * (c2 + u * c3)))
+        out[1].append((c1 + u * (2.0 * c2 + u * (3.0 * c3))) * inv_h)
+        out[2].append((2.0 * c2 + 6.0 * c3 * u) * inv_h**2)
+        out[3].append(6.0 * c3 * inv_h**3)
+    return out
+
+
 @dataclass(frozen=True)
 class EndCondition:
     """One end condition, evaluated on a window of control points.
@@ -133,10 +149,8 @@ class EndCondition:
                 u = 1.0 - u
             # Window offset of the segment's first link Omega_seg.
             off = rel if self.side == "start" else self.link_width - 3 - rel
-            beta = _kernel.basis_derivatives(
-                self.coeffs[seg][None], np.array([u]), np.array([self.h[seg] / self._h_ref]), order
-            )
-            out.append((beta, off, order))
+            beta = _basis_derivatives_at(self.coeffs[seg].tolist(), u, self.h[seg] / self._h_ref)
+            out.append((np.array(beta[: order + 1])[:, None, :], off, order))
         return out
 
     def residual_links(self, links: np.ndarray) -> np.ndarray:
