@@ -20,7 +20,10 @@ end (:mod:`quatspline.boundary`).
   quadratic. Each step is one banded solve, O(n). The functions here
   (:func:`interpolation_residual`, :func:`_interpolation_blocks`,
   :func:`_banded_system`) are the reference; :func:`newton` runs the same
-  equations through the column-wise kernels of :mod:`quatspline._fastfit`.
+  equations through the column-wise kernels of :mod:`quatspline._fastfit`
+  and gets both end conditions' residuals and rows in one pass
+  (:mod:`quatspline._endrows`); for not-a-knot ends it orders the rows so
+  that the band is 8 wide (:func:`permuted_rows`).
 """
 
 from __future__ import annotations
