@@ -360,7 +360,22 @@ def _put_block(ab, band, row, col, block):
     ab[2 * band + r - c, c] = block
 
 
-def _banded_system_from_state(state, start, end, left_jr_inv=True, ends=None, permute=False):
+def eliminated_rows(start: EndCondition) -> bool:
+    """Whether Newton reduces the end rows to two block columns (bandwidth 5, not 8).
+
+    Natural and clamped conditions depend on three control points. The start
+    row minus ``S_2 X_2^{-1}`` times row ``r_0`` (``S_2``, ``X_2``: their blocks
+    of ``q_1``; ``X_2 = b_0 J_r(b_0 Omega_1) J_r^-1(Omega_1)``, invertible)
+    no longer depends on ``q_1``; likewise the end row with ``r_{n-1}`` and
+    ``q_{n-2}``. A row operation: the same Newton step, with the right-hand
+    side transformed alike (:func:`_banded_system_from_state`).
+    """
+    return start.kind in ("natural", "clamped")
+
+
+def _banded_system_from_state(
+    state, start, end, left_jr_inv=True, ends=None, permute=False, eliminate=False
+):
     """:func:`_banded_system` at the controls of a :class:`quatspline._fastfit.State`.
 
     Returns a Fortran-ordered band (``gbsv`` works on it in place) whose rows
@@ -370,9 +385,11 @@ def _banded_system_from_state(state, start, end, left_jr_inv=True, ends=None, pe
     (:meth:`quatspline._fastfit.State.blocks`). ``ends`` as in
     :func:`_residual_from_state`. ``permute``: rows in the order of
     :func:`permuted_rows` (solve with :func:`permute_residual` of the residual).
+    ``eliminate``: the end rows of :func:`eliminated_rows`; then also returns
+    the map of the residual vector to the right-hand side's (negated).
     """
     m = state.qc.shape[1]
-    band = _PERMUTED_BAND if permute else _bandwidth(start, end, m)
+    band = _PERMUTED_BAND if permute else 5 if eliminate else _bandwidth(start, end, m)
     shape = (3 * band + 1, 3 * m)
     # Assembled in C order (the blocks go along diagonals, i.e. rows), solved
     # in Fortran order; both buffers are reused over the steps of a solve.
@@ -391,10 +408,46 @@ def _banded_system_from_state(state, start, end, left_jr_inv=True, ends=None, pe
             for j in range(3):
                 _put_block(ab, band, row, i + j, blocks[j, :, :, i])
         rows = (2, m - 3)
-    _write_end_rows(ab, band, state.qc.T, start, end, ends, rows)
+    if eliminate:
+        transform = _write_eliminated_end_rows(ab, band, state, start, end, ends, blocks)
+    else:
+        _write_end_rows(ab, band, state.qc.T, start, end, ends, rows)
     ab_f = state.workspace("band_f", shape[::-1]).T
     ab_f[band:] = ab[band:]  # rows 0..band-1: gbsv's fill-in space, need not be set
+    if eliminate:
+        return ab_f, band, transform
     return ab_f, band
+
+
+def _write_eliminated_end_rows(ab, band, state, start, end, ends, blocks):
+    """End rows of :func:`eliminated_rows` into band storage; returns the rhs map."""
+    m = state.qc.shape[1]
+    n = m - 2
+    if ends is None:
+        q = state.qc.T
+        js, je = _end_rows(start, q[: start.width]), _end_rows(end, q[-end.width :])
+    else:
+        js, je = ends[2], ends[3]
+    # Start: columns q_{-1}, q_0, q_1; r_0's blocks on the same columns.
+    s0, s1, s2 = (js[:, k, :] for k in range(3))
+    x0, x1, x2 = (blocks[j, :, :, 0] for j in range(3))
+    ms = np.linalg.solve(x2.T, s2.T).T  # S_2 X_2^-1
+    _put_block(ab, band, 0, 0, s0 - ms @ x0)
+    _put_block(ab, band, 0, 1, s1 - ms @ x1)
+    # End: columns q_{n-2}, q_{n-1}, q_n; r_{n-1}'s blocks on the same columns.
+    e0, e1, e2 = (je[:, k, :] for k in range(3))
+    y0, y1, y2 = (blocks[j, :, :, n - 1] for j in range(3))
+    me = np.linalg.solve(y0.T, e0.T).T  # E_0 Y_0^-1
+    _put_block(ab, band, m - 1, m - 2, e1 - me @ y1)
+    _put_block(ab, band, m - 1, m - 1, e2 - me @ y2)
+
+    def transform(f):
+        g = f.copy()
+        g[:3] -= ms @ f[3:6]
+        g[-3:] -= me @ f[-6:-3]
+        return g
+
+    return transform
 
 
 def _end_measure(cond: EndCondition, res, links_of_window):
@@ -453,15 +506,21 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
     f = _residual_from_state(state, start, end, ends)
     meas, interp = _measure(state, f, start, end, ends)
     history = [meas]
-    permute = permuted_rows(start)
+    permute, eliminate = permuted_rows(start), eliminated_rows(start)
     for it in range(1, max_iter + 1):
         if history[-1] <= tol:
             return SolveResult(state.qc.T.copy(), it - 1, history)
         # Interpolation rows without their left factor J_r^-1(r_i): same step.
-        ab, band = _banded_system_from_state(
-            state, start, end, left_jr_inv=False, ends=ends, permute=permute
-        )
-        rhs = permute_residual(f) if permute else f
+        if eliminate:
+            ab, band, transform = _banded_system_from_state(
+                state, start, end, left_jr_inv=False, ends=ends, eliminate=True
+            )
+            rhs = transform(f)
+        else:
+            ab, band = _banded_system_from_state(
+                state, start, end, left_jr_inv=False, ends=ends, permute=permute
+            )
+            rhs = permute_residual(f) if permute else f
         _, _, dx, info = dgbsv(band, band, ab, -rhs, overwrite_ab=True)
         if info != 0 or not np.all(np.isfinite(dx)):
             why = (

@@ -270,3 +270,30 @@ def test_permuted_not_a_knot_rows_give_the_same_newton_step(n):
         assert band_p == 8 < band
         dx = dgbsv(band_p, band_p, ab, -permute_residual(f))[2]
         np.testing.assert_allclose(dx, dx_ref, rtol=0, atol=1e-12 * np.max(np.abs(dx_ref)))
+
+
+@pytest.mark.parametrize("n", [2, 3, 6, 15])
+@pytest.mark.parametrize("boundary,w0,w1", NEWTON_CASES[1:3])
+def test_eliminated_end_rows_give_the_same_newton_step(boundary, w0, w1, n):
+    # Natural and clamped rows reduced to two block columns: bandwidth 5 instead of 8.
+    from scipy.linalg.lapack import dgbsv
+
+    from quatspline._endrows import EndRows
+    from quatspline.solvers import eliminated_rows
+
+    t, data, coeffs, a, b = _problem(n, 15, 0.25)
+    q = _controls(data, "perturbed", 16)
+    start, end = _end_conditions(boundary, w0, w1, q, coeffs, np.diff(t))
+    assert eliminated_rows(start)
+    f = _residual_vector(q, data, a, b, start, end)
+    ref, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
+    dx_ref = dgbsv(band, band, ref, -f)[2]
+    state = _fastfit.Interpolation(data, a, b).state(q.T)
+    ends = EndRows(start, end).evaluate(q)
+    for left in (True, False):
+        ab, band_e, transform = _banded_system_from_state(
+            state, start, end, left_jr_inv=left, ends=ends, eliminate=True
+        )
+        assert band_e == 5 < band
+        dx = dgbsv(band_e, band_e, ab, -transform(f))[2]
+        np.testing.assert_allclose(dx, dx_ref, rtol=0, atol=1e-12 * np.max(np.abs(dx_ref)))
