@@ -22,8 +22,8 @@ end (:mod:`quatspline.boundary`).
   :func:`_banded_system`) are the reference; :func:`newton` runs the same
   equations through the column-wise kernels of :mod:`quatspline._fastfit`
   and gets both end conditions' residuals and rows in one pass
-  (:mod:`quatspline._endrows`); for not-a-knot ends it orders the rows so
-  that the band is 8 wide (:func:`permuted_rows`).
+  (:mod:`quatspline._endrows`); derivative end rows are reduced to two block
+  columns first, so the band is 5 wide (:func:`eliminated_rows`).
 """
 
 from __future__ import annotations
@@ -292,16 +292,14 @@ def _bandwidth(start, end, m):
     return 3 * max(1, int(start.depends.max()), int(m - 1 - end_cols.min())) + 2
 
 
-def _write_end_rows(ab, band, controls, start, end, ends=None, rows=None):
-    # ``rows``: block rows of the start and end condition (default first and last).
+def _write_end_rows(ab, band, controls, start, end, ends=None):
     m = controls.shape[0]
     if ends is None:
         js = _end_rows(start, controls[: start.width])
         je = _end_rows(end, controls[-end.width :])
     else:
         js, je = ends[2], ends[3]
-    row_s, row_e = (0, m - 1) if rows is None else rows
-    for rows, cols, jac in ((row_s, start.depends, js), (row_e, m - end.width + end.depends, je)):
+    for rows, cols, jac in ((0, start.depends, js), (m - 1, m - end.width + end.depends, je)):
         r = 3 * rows + np.arange(3)[:, None, None]
         c = 3 * cols[None, :, None] + np.arange(3)[None, None, :]
         ab[2 * band + r - c, np.broadcast_to(c, jac.shape)] = jac
@@ -334,24 +332,7 @@ def _banded_system(controls, data, a, b, start, end, residual):
     return ab, band
 
 
-#: Bandwidth of the permuted layout (:func:`permuted_rows`): block offsets -2..2.
-_PERMUTED_BAND = 8
 _K3 = np.arange(3)
-
-
-def permuted_rows(start: EndCondition) -> bool:
-    """Whether Newton orders the rows ``r_0, r_1, start, r_2, ..., end, r_{n-2}, r_{n-1}``.
-
-    Not-a-knot conditions span five control points: in the first and last
-    block rows they need bandwidth 14, in the third and third-last 8 (a row
-    permutation: the same Newton step, about three times less LU work).
-    """
-    return start.kind == "not-a-knot"
-
-
-def permute_residual(f):
-    """The residual vector (start, ``r_0 .. r_{n-1}``, end) in the :func:`permuted_rows` order."""
-    return np.concatenate([f[3:9], f[:3], f[9:-9], f[-3:], f[-9:-3]])
 
 
 def _put_block(ab, band, row, col, block):
@@ -361,21 +342,22 @@ def _put_block(ab, band, row, col, block):
 
 
 def eliminated_rows(start: EndCondition) -> bool:
-    """Whether Newton reduces the end rows to two block columns (bandwidth 5, not 8).
+    """Whether Newton reduces the end rows to two block columns (bandwidth 5).
 
-    Natural and clamped conditions depend on three control points. The start
-    row minus ``S_2 X_2^{-1}`` times row ``r_0`` (``S_2``, ``X_2``: their blocks
-    of ``q_1``; ``X_2 = b_0 J_r(b_0 Omega_1) J_r^-1(Omega_1)``, invertible)
-    no longer depends on ``q_1``; likewise the end row with ``r_{n-1}`` and
-    ``q_{n-2}``. A row operation: the same Newton step, with the right-hand
-    side transformed alike (:func:`_banded_system_from_state`).
+    Natural and clamped conditions depend on three control points,
+    not-a-knot on five: in the first and last block rows they need
+    bandwidth 8 and 14. The start row minus ``S_c X^{-1}`` times row
+    ``r_{c-2}`` (``S_c``, ``X``: their blocks of control ``c``; ``X =
+    b J_r(b Omega) J_r^-1(Omega)``, invertible) no longer depends on control
+    ``c``; this is repeated down to column 1, and likewise at the end with
+    ``r_c`` (block ``R(B)^T (R(A)^T - G_1 R(D)^T)``, invertible). Row
+    operations: the same Newton step, with the right-hand side transformed
+    alike (:func:`_banded_system_from_state`).
     """
-    return start.kind in ("natural", "clamped")
+    return start.kind in ("natural", "clamped", "not-a-knot")
 
 
-def _banded_system_from_state(
-    state, start, end, left_jr_inv=True, ends=None, permute=False, eliminate=False
-):
+def _banded_system_from_state(state, start, end, left_jr_inv=True, ends=None, eliminate=False):
     """:func:`_banded_system` at the controls of a :class:`quatspline._fastfit.State`.
 
     Returns a Fortran-ordered band (``gbsv`` works on it in place) whose rows
@@ -383,35 +365,22 @@ def _banded_system_from_state(
     With ``left_jr_inv=False`` block row ``i + 1`` is multiplied by
     ``J_r(r_i)``, which leaves the Newton step unchanged
     (:meth:`quatspline._fastfit.State.blocks`). ``ends`` as in
-    :func:`_residual_from_state`. ``permute``: rows in the order of
-    :func:`permuted_rows` (solve with :func:`permute_residual` of the residual).
-    ``eliminate``: the end rows of :func:`eliminated_rows`; then also returns
-    the map of the residual vector to the right-hand side's (negated).
+    :func:`_residual_from_state`. ``eliminate``: the end rows of
+    :func:`eliminated_rows`; then also returns the map of the residual vector
+    to the right-hand side's (negated).
     """
     m = state.qc.shape[1]
-    band = _PERMUTED_BAND if permute else 5 if eliminate else _bandwidth(start, end, m)
+    band = 5 if eliminate else _bandwidth(start, end, m)
     shape = (3 * band + 1, 3 * m)
     # Assembled in C order (the blocks go along diagonals, i.e. rows), solved
     # in Fortran order; both buffers are reused over the steps of a solve.
     # Every step writes the same entries, so the others stay zero.
     ab = state.workspace("band", shape, zeros=True)
     blocks = state.write_blocks(ab, band, left_jr_inv)
-    rows = None
-    if permute:
-        # Written as r_i in block row i + 1; move r_0, r_1 up one row and
-        # r_{n-2}, r_{n-1} down one, clearing the two blocks left behind.
-        n = m - 2
-        zero = np.zeros((3, 3))
-        _put_block(ab, band, 1, 0, zero)
-        _put_block(ab, band, m - 2, m - 1, zero)
-        for i, row in ((0, 0), (1, 1), (n - 2, m - 2), (n - 1, m - 1)):
-            for j in range(3):
-                _put_block(ab, band, row, i + j, blocks[j, :, :, i])
-        rows = (2, m - 3)
     if eliminate:
         transform = _write_eliminated_end_rows(ab, band, state, start, end, ends, blocks)
     else:
-        _write_end_rows(ab, band, state.qc.T, start, end, ends, rows)
+        _write_end_rows(ab, band, state.qc.T, start, end, ends)
     ab_f = state.workspace("band_f", shape[::-1]).T
     ab_f[band:] = ab[band:]  # rows 0..band-1: gbsv's fill-in space, need not be set
     if eliminate:
@@ -422,29 +391,43 @@ def _banded_system_from_state(
 def _write_eliminated_end_rows(ab, band, state, start, end, ends, blocks):
     """End rows of :func:`eliminated_rows` into band storage; returns the rhs map."""
     m = state.qc.shape[1]
-    n = m - 2
     if ends is None:
         q = state.qc.T
         js, je = _end_rows(start, q[: start.width]), _end_rows(end, q[-end.width :])
     else:
         js, je = ends[2], ends[3]
-    # Start: columns q_{-1}, q_0, q_1; r_0's blocks on the same columns.
-    s0, s1, s2 = (js[:, k, :] for k in range(3))
-    x0, x1, x2 = (blocks[j, :, :, 0] for j in range(3))
-    ms = np.linalg.solve(x2.T, s2.T).T  # S_2 X_2^-1
-    _put_block(ab, band, 0, 0, s0 - ms @ x0)
-    _put_block(ab, band, 0, 1, s1 - ms @ x1)
-    # End: columns q_{n-2}, q_{n-1}, q_n; r_{n-1}'s blocks on the same columns.
-    e0, e1, e2 = (je[:, k, :] for k in range(3))
-    y0, y1, y2 = (blocks[j, :, :, n - 1] for j in range(3))
-    me = np.linalg.solve(y0.T, e0.T).T  # E_0 Y_0^-1
-    _put_block(ab, band, m - 1, m - 2, e1 - me @ y1)
-    _put_block(ab, band, m - 1, m - 1, e2 - me @ y2)
+    # Start row on columns 0..k-1: its last column c goes with r_{c-2} (columns
+    # c-2..c), whose block on column c is invertible; repeat down to column 1.
+    srow = [js[:, k, :] for k in range(js.shape[1])]
+    used_s = []
+    for c in range(len(srow) - 1, 1, -1):
+        i = c - 2
+        mm = np.linalg.solve(blocks[2, :, :, i].T, srow[c].T).T
+        srow[c - 2] = srow[c - 2] - mm @ blocks[0, :, :, i]
+        srow[c - 1] = srow[c - 1] - mm @ blocks[1, :, :, i]
+        used_s.append((mm, i))
+    _put_block(ab, band, 0, 0, srow[0])
+    _put_block(ab, band, 0, 1, srow[1])
+    # End row on columns m-k..m-1: its first column c goes with r_c (columns
+    # c..c+2), whose block on column c is invertible; repeat up to column m-3.
+    erow = [je[:, k, :] for k in range(je.shape[1])]
+    used_e = []
+    for idx in range(len(erow) - 2):
+        i = m - len(erow) + idx
+        mm = np.linalg.solve(blocks[0, :, :, i].T, erow[idx].T).T
+        erow[idx + 1] = erow[idx + 1] - mm @ blocks[1, :, :, i]
+        erow[idx + 2] = erow[idx + 2] - mm @ blocks[2, :, :, i]
+        used_e.append((mm, i))
+    _put_block(ab, band, m - 1, m - 2, erow[-2])
+    _put_block(ab, band, m - 1, m - 1, erow[-1])
 
     def transform(f):
+        # The same row operations on the residual vector (r_i at f[3 + 3 i]).
         g = f.copy()
-        g[:3] -= ms @ f[3:6]
-        g[-3:] -= me @ f[-6:-3]
+        for mm, i in used_s:
+            g[:3] -= mm @ f[3 + 3 * i : 6 + 3 * i]
+        for mm, i in used_e:
+            g[-3:] -= mm @ f[3 + 3 * i : 6 + 3 * i]
         return g
 
     return transform
@@ -506,21 +489,28 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
     f = _residual_from_state(state, start, end, ends)
     meas, interp = _measure(state, f, start, end, ends)
     history = [meas]
-    permute, eliminate = permuted_rows(start), eliminated_rows(start)
+    eliminate = eliminated_rows(start)
     for it in range(1, max_iter + 1):
         if history[-1] <= tol:
             return SolveResult(state.qc.T.copy(), it - 1, history)
         # Interpolation rows without their left factor J_r^-1(r_i): same step.
         if eliminate:
-            ab, band, transform = _banded_system_from_state(
-                state, start, end, left_jr_inv=False, ends=ends, eliminate=True
-            )
+            try:
+                ab, band, transform = _banded_system_from_state(
+                    state, start, end, left_jr_inv=False, ends=ends, eliminate=True
+                )
+            except np.linalg.LinAlgError:
+                raise ConvergenceError(
+                    "Newton step failed: singular Jacobian (a block used to reduce the "
+                    "end rows is singular)",
+                    iterations=it - 1,
+                    residual=history[-1],
+                    history=history,
+                ) from None
             rhs = transform(f)
         else:
-            ab, band = _banded_system_from_state(
-                state, start, end, left_jr_inv=False, ends=ends, permute=permute
-            )
-            rhs = permute_residual(f) if permute else f
+            ab, band = _banded_system_from_state(state, start, end, left_jr_inv=False, ends=ends)
+            rhs = f
         _, _, dx, info = dgbsv(band, band, ab, -rhs, overwrite_ab=True)
         if info != 0 or not np.all(np.isfinite(dx)):
             why = (

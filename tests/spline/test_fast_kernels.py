@@ -248,34 +248,18 @@ def test_rows_without_left_jr_inv_give_the_same_newton_step(boundary, w0, w1):
     np.testing.assert_allclose(dx, dx_ref, rtol=0, atol=1e-12 * np.max(np.abs(dx_ref)))
 
 
-@pytest.mark.parametrize("n", [4, 5, 6, 15])
-def test_permuted_not_a_knot_rows_give_the_same_newton_step(n):
-    # Rows r_0, r_1, start, ..., end, r_{n-2}, r_{n-1}: bandwidth 8 instead of 14.
-    from scipy.linalg.lapack import dgbsv
-
-    from quatspline._endrows import EndRows
-    from quatspline.solvers import permute_residual, permuted_rows
-
-    t, data, coeffs, a, b = _problem(n, 13, 0.25)
-    q = _controls(data, "perturbed", 14)
-    start, end = _end_conditions("not-a-knot", None, None, q, coeffs, np.diff(t))
-    assert permuted_rows(start)
-    f = _residual_vector(q, data, a, b, start, end)
-    ref, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
-    dx_ref = dgbsv(band, band, ref, -f)[2]
-    state = _fastfit.Interpolation(data, a, b).state(q.T)
-    ends = EndRows(start, end).evaluate(q)
-    for _ in range(2):  # the band's workspace is reused from step to step
-        ab, band_p = _banded_system_from_state(state, start, end, ends=ends, permute=True)
-        assert band_p == 8 < band
-        dx = dgbsv(band_p, band_p, ab, -permute_residual(f))[2]
-        np.testing.assert_allclose(dx, dx_ref, rtol=0, atol=1e-12 * np.max(np.abs(dx_ref)))
+ELIMINATED_CASES = [
+    (*case, n)
+    for case in NEWTON_CASES[1:]
+    for n in (2, 3, 4, 5, 6, 15)
+    if case[0] != "not-a-knot" or n >= 4  # not-a-knot needs 4 points
+]
 
 
-@pytest.mark.parametrize("n", [2, 3, 6, 15])
-@pytest.mark.parametrize("boundary,w0,w1", NEWTON_CASES[1:3])
+@pytest.mark.parametrize("boundary,w0,w1,n", ELIMINATED_CASES)
 def test_eliminated_end_rows_give_the_same_newton_step(boundary, w0, w1, n):
-    # Natural and clamped rows reduced to two block columns: bandwidth 5 instead of 8.
+    # End rows reduced to two block columns: bandwidth 5 instead of 8 (natural,
+    # clamped) or 14 (not-a-knot).
     from scipy.linalg.lapack import dgbsv
 
     from quatspline._endrows import EndRows
