@@ -281,3 +281,34 @@ def test_eliminated_end_rows_give_the_same_newton_step(boundary, w0, w1, n):
         assert band_e == 5 < band
         dx = dgbsv(band_e, band_e, ab, -transform(f))[2]
         np.testing.assert_allclose(dx, dx_ref, rtol=0, atol=1e-12 * np.max(np.abs(dx_ref)))
+
+
+def test_singular_reducing_block_falls_back_to_free_links(monkeypatch):
+    # A singular block in the end-row reduction is a ConvergenceError of the
+    # shortest-arc Newton (not a LinAlgError): the free-link Newton takes over.
+    from quatspline import solvers
+
+    t, r = smooth_path(12, seed=3, step=0.2)
+    ref = QuaternionBSpline(t, r, boundary="natural")
+
+    def singular(*args):
+        raise np.linalg.LinAlgError("Singular matrix")
+
+    monkeypatch.setattr(solvers, "_write_eliminated_end_rows", singular)
+    with pytest.raises(ConvergenceError, match="singular Jacobian"):
+        guess = np.concatenate([ref._data[:1], ref._data, ref._data[-1:]])
+        solvers.newton(guess, ref._data, *_weights(t), *_natural_ends(t), 1e-14, 50)
+    s = QuaternionBSpline(t, r, boundary="natural")
+    assert s.residual < 1e-12
+    tq = np.linspace(t[0], t[-1], 40)
+    angle = rotation_angle(_quat.mul(_quat.conj(s(tq).as_quat()), ref(tq).as_quat()))
+    assert np.max(angle) < 1e-10
+
+
+def _weights(t):
+    return interpolation_weights(cumulative_basis(extend_knots(t)))
+
+
+def _natural_ends(t):
+    coeffs = cumulative_basis(extend_knots(t))
+    return tuple(EndCondition("natural", side, coeffs, np.diff(t)) for side in ("start", "end"))
