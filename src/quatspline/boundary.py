@@ -44,6 +44,22 @@ _POINTS = {
 }
 
 
+def _basis_derivatives_at(coeffs, u, h):
+    """:func:`quatspline._kernel.basis_derivatives` at one point, on Python floats.
+
+    ``coeffs`` (3 lists of 4), local parameter ``u``, segment length ``h``;
+    returns ``[k][m]``, k = 0..3.
+    """
+    inv_h = 1.0 / h
+    out = [[], [], [], []]
+    for c0, c1, c2, c3 in coeffs:
+        out[0].append(c0 + u * (c1 + u * (c2 + u * c3)))
+        out[1].append((c1 + u * (2.0 * c2 + u * (3.0 * c3))) * inv_h)
+        out[2].append((2.0 * c2 + 6.0 * c3 * u) * inv_h**2)
+        out[3].append(6.0 * c3 * inv_h**3)
+    return out
+
+
 @dataclass(frozen=True)
 class EndCondition:
     """One end condition, evaluated on a window of control points.
@@ -133,10 +149,8 @@ class EndCondition:
                 u = 1.0 - u
             # Window offset of the segment's first link Omega_seg.
             off = rel if self.side == "start" else self.link_width - 3 - rel
-            beta = _kernel.basis_derivatives(
-                self.coeffs[seg][None], np.array([u]), np.array([self.h[seg] / self._h_ref]), order
-            )
-            out.append((beta, off, order))
+            beta = _basis_derivatives_at(self.coeffs[seg].tolist(), u, self.h[seg] / self._h_ref)
+            out.append((np.array(beta[: order + 1])[:, None, :], off, order))
         return out
 
     def residual_links(self, links: np.ndarray) -> np.ndarray:
@@ -164,14 +178,12 @@ class EndCondition:
         residual divided by ``max(1, scale)`` with their tolerance.
         """
         links = np.real(links)
-        theta = np.sqrt(_quat.dot3(links, links))
-        total = 0.0
-        if self.kind == "clamped":
-            total += float(np.sqrt(np.sum(self.target**2))) * self._h_ref
-        for beta, off, order in self._points:
-            beta = beta[:, 0]
+        theta = np.sqrt(_quat.dot3(links, links)).tolist()
+        total = self._target_scale
+        # Python floats: a window of 3 or 4 links (numpy calls would cost more).
+        for abs_beta, off, order in self._abs_points:
             th = theta[off : off + 3]
-            s = [float(np.sum(np.abs(beta[k]) * th)) for k in range(1, order + 1)]
+            s = [sum(bk * x for bk, x in zip(row, th, strict=True)) for row in abs_beta]
             scale = s[0]
             if order >= 2:
                 scale = s[1] + s[0] ** 2
@@ -179,3 +191,17 @@ class EndCondition:
                 scale = s[2] + 3.0 * s[0] * (s[1] + s[0] ** 2) + s[0] ** 3
             total += scale
         return total
+
+    @functools.cached_property
+    def _target_scale(self) -> float:
+        if self.kind != "clamped":
+            return 0.0
+        return float(np.sqrt(np.sum(self.target**2))) * self._h_ref
+
+    @functools.cached_property
+    def _abs_points(self):
+        """``|beta^(k)|`` (k = 1..order, as lists), link offset and order of each point."""
+        return [
+            (np.abs(beta[1 : order + 1, 0]).tolist(), off, order)
+            for beta, off, order in self._points
+        ]

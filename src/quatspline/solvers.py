@@ -20,7 +20,10 @@ end (:mod:`quatspline.boundary`).
   quadratic. Each step is one banded solve, O(n). The functions here
   (:func:`interpolation_residual`, :func:`_interpolation_blocks`,
   :func:`_banded_system`) are the reference; :func:`newton` runs the same
-  equations through the column-wise kernels of :mod:`quatspline._fastfit`.
+  equations through the column-wise kernels of :mod:`quatspline._fastfit`
+  and gets both end conditions' residuals and rows in one pass
+  (:mod:`quatspline._endrows`); derivative end rows are reduced to two block
+  columns first, so the band is 5 wide (:func:`eliminated_rows`).
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg.lapack import dgbsv
 
-from quatspline import _fastfit, _quat, _sweep
+from quatspline import _endrows, _fastfit, _quat, _sweep
 from quatspline._so3poly import LinkFunctions
 from quatspline.boundary import EndCondition
 from quatspline.errors import ConvergenceError
@@ -61,9 +64,9 @@ def link_vectors(controls: np.ndarray) -> np.ndarray:
     return _quat.log(_quat.mul(_quat.conj(controls[..., :-1, :]), controls[..., 1:, :]))
 
 
-def _check_links(links, iterations, history):
-    angle = np.sqrt(_quat.dot3(links, links))
-    worst = float(np.max(angle)) if angle.size else 0.0
+def _check_links(link_t2, iterations, history):
+    # link_t2: squared link angles (rad^2).
+    worst = float(np.sqrt(np.max(link_t2))) if link_t2.size else 0.0
     if not np.isfinite(worst) or worst > MAX_LINK_ANGLE:
         raise ConvergenceError(
             f"diverged: a step between neighbouring control points reached {worst:.6g} rad "
@@ -126,6 +129,7 @@ def fixed_point(data, a, b, start, end, tol, max_iter=None):
     adaptive = max_iter is None
     budget = FIXED_POINT_SWEEPS if adaptive else max_iter
     q = np.concatenate([start[None], data, end[None]])
+    fit = _fastfit.Interpolation(data, a, b)
     history = [_max_angle(interpolation_residual(q, data, a, b))]
     q_list = [tuple(r) for r in q.tolist()]
     data_list = [tuple(r) for r in data.tolist()]
@@ -143,10 +147,12 @@ def fixed_point(data, a, b, start, end, tol, max_iter=None):
         sweep += 1
         _sweep.sweep(q_list, data_list, a_list, b_list)
         q = np.array(q_list)
-        links = link_vectors(q)
-        res = _max_angle(interpolation_residual(q, data, a, b))
+        # Links and residuals by the column-wise kernels (as Newton's).
+        state = fit.state(q.T)
+        rx, ry, rz = state.residual
+        res = float(np.sqrt(np.max(rx * rx + ry * ry + rz * rz)))
         history.append(res)
-        _check_links(links, sweep, history)
+        _check_links(state.link_t2, sweep, history)
         # No new minimum in a whole window: the iteration does not contract.
         if sweep > _STALL_WINDOW and min(history[-_STALL_WINDOW:]) >= min(history[:-_STALL_WINDOW]):
             raise ConvergenceError(
@@ -264,13 +270,20 @@ def _residual_vector(controls, data, a, b, start, end):
     return np.concatenate([rs, r.ravel(), re])
 
 
-def _residual_from_state(state, start, end):
-    """:func:`_residual_vector` at the controls of a :class:`quatspline._fastfit.State`."""
-    q = state.qc.T
+def _residual_from_state(state, start, end, ends=None):
+    """:func:`_residual_vector` at the controls of a :class:`quatspline._fastfit.State`.
+
+    ``ends``: the end rows at these controls (:meth:`quatspline._endrows.EndRows.evaluate`),
+    or None to evaluate the end residuals here.
+    """
     f = np.empty(3 * state.residual[0].size + 6)
-    f[:3] = start.residual(q[None, : start.width])[0]
+    if ends is None:
+        q = state.qc.T
+        f[:3] = start.residual(q[None, : start.width])[0]
+        f[-3:] = end.residual(q[None, -end.width :])[0]
+    else:
+        f[:3], f[-3:] = ends[0], ends[1]
     state.residual_flat(f[3:-3])
-    f[-3:] = end.residual(q[None, -end.width :])[0]
     return f
 
 
@@ -279,10 +292,13 @@ def _bandwidth(start, end, m):
     return 3 * max(1, int(start.depends.max()), int(m - 1 - end_cols.min())) + 2
 
 
-def _write_end_rows(ab, band, controls, start, end):
+def _write_end_rows(ab, band, controls, start, end, ends=None):
     m = controls.shape[0]
-    js = _end_rows(start, controls[: start.width])
-    je = _end_rows(end, controls[-end.width :])
+    if ends is None:
+        js = _end_rows(start, controls[: start.width])
+        je = _end_rows(end, controls[-end.width :])
+    else:
+        js, je = ends[2], ends[3]
     for rows, cols, jac in ((0, start.depends, js), (m - 1, m - end.width + end.depends, je)):
         r = 3 * rows + np.arange(3)[:, None, None]
         c = 3 * cols[None, :, None] + np.arange(3)[None, None, :]
@@ -316,27 +332,105 @@ def _banded_system(controls, data, a, b, start, end, residual):
     return ab, band
 
 
-def _banded_system_from_state(state, start, end, left_jr_inv=True):
+_K3 = np.arange(3)
+
+
+def _put_block(ab, band, row, col, block):
+    r = 3 * row + _K3[:, None]
+    c = 3 * col + _K3[None, :]
+    ab[2 * band + r - c, c] = block
+
+
+def eliminated_rows(start: EndCondition) -> bool:
+    """Whether Newton reduces the end rows to two block columns (bandwidth 5).
+
+    Natural and clamped conditions depend on three control points,
+    not-a-knot on five: in the first and last block rows they need
+    bandwidth 8 and 14. The start row minus ``S_c X^{-1}`` times row
+    ``r_{c-2}`` (``S_c``, ``X``: their blocks of control ``c``; ``X =
+    b J_r(b Omega) J_r^-1(Omega)``, invertible) no longer depends on control
+    ``c``; this is repeated down to column 1, and likewise at the end with
+    ``r_c`` (block ``R(B)^T (R(A)^T - G_1 R(D)^T)``, invertible). Row
+    operations: the same Newton step, with the right-hand side transformed
+    alike (:func:`_banded_system_from_state`).
+    """
+    return start.kind in ("natural", "clamped", "not-a-knot")
+
+
+def _banded_system_from_state(state, start, end, left_jr_inv=True, ends=None, eliminate=False):
     """:func:`_banded_system` at the controls of a :class:`quatspline._fastfit.State`.
 
     Returns a Fortran-ordered band (``gbsv`` works on it in place) whose rows
     ``0 .. band - 1``, the fill-in space of the LU factorisation, are not set.
     With ``left_jr_inv=False`` block row ``i + 1`` is multiplied by
     ``J_r(r_i)``, which leaves the Newton step unchanged
-    (:meth:`quatspline._fastfit.State.blocks`).
+    (:meth:`quatspline._fastfit.State.blocks`). ``ends`` as in
+    :func:`_residual_from_state`. ``eliminate``: the end rows of
+    :func:`eliminated_rows`; then also returns the map of the residual vector
+    to the right-hand side's (negated).
     """
     m = state.qc.shape[1]
-    band = _bandwidth(start, end, m)
+    band = 5 if eliminate else _bandwidth(start, end, m)
     shape = (3 * band + 1, 3 * m)
     # Assembled in C order (the blocks go along diagonals, i.e. rows), solved
     # in Fortran order; both buffers are reused over the steps of a solve.
     # Every step writes the same entries, so the others stay zero.
     ab = state.workspace("band", shape, zeros=True)
-    state.write_blocks(ab, band, left_jr_inv)
-    _write_end_rows(ab, band, state.qc.T, start, end)
+    blocks = state.write_blocks(ab, band, left_jr_inv)
+    if eliminate:
+        transform = _write_eliminated_end_rows(ab, band, state, start, end, ends, blocks)
+    else:
+        _write_end_rows(ab, band, state.qc.T, start, end, ends)
     ab_f = state.workspace("band_f", shape[::-1]).T
     ab_f[band:] = ab[band:]  # rows 0..band-1: gbsv's fill-in space, need not be set
+    if eliminate:
+        return ab_f, band, transform
     return ab_f, band
+
+
+def _write_eliminated_end_rows(ab, band, state, start, end, ends, blocks):
+    """End rows of :func:`eliminated_rows` into band storage; returns the rhs map."""
+    m = state.qc.shape[1]
+    if ends is None:
+        q = state.qc.T
+        js, je = _end_rows(start, q[: start.width]), _end_rows(end, q[-end.width :])
+    else:
+        js, je = ends[2], ends[3]
+    # Start row on columns 0..k-1: its last column c goes with r_{c-2} (columns
+    # c-2..c), whose block on column c is invertible; repeat down to column 1.
+    srow = [js[:, k, :] for k in range(js.shape[1])]
+    used_s = []
+    for c in range(len(srow) - 1, 1, -1):
+        i = c - 2
+        mm = np.linalg.solve(blocks[2, :, :, i].T, srow[c].T).T
+        srow[c - 2] = srow[c - 2] - mm @ blocks[0, :, :, i]
+        srow[c - 1] = srow[c - 1] - mm @ blocks[1, :, :, i]
+        used_s.append((mm, i))
+    _put_block(ab, band, 0, 0, srow[0])
+    _put_block(ab, band, 0, 1, srow[1])
+    # End row on columns m-k..m-1: its first column c goes with r_c (columns
+    # c..c+2), whose block on column c is invertible; repeat up to column m-3.
+    erow = [je[:, k, :] for k in range(je.shape[1])]
+    used_e = []
+    for idx in range(len(erow) - 2):
+        i = m - len(erow) + idx
+        mm = np.linalg.solve(blocks[0, :, :, i].T, erow[idx].T).T
+        erow[idx + 1] = erow[idx + 1] - mm @ blocks[1, :, :, i]
+        erow[idx + 2] = erow[idx + 2] - mm @ blocks[2, :, :, i]
+        used_e.append((mm, i))
+    _put_block(ab, band, m - 1, m - 2, erow[-2])
+    _put_block(ab, band, m - 1, m - 1, erow[-1])
+
+    def transform(f):
+        # The same row operations on the residual vector (r_i at f[3 + 3 i]).
+        g = f.copy()
+        for mm, i in used_s:
+            g[:3] -= mm @ f[3 + 3 * i : 6 + 3 * i]
+        for mm, i in used_e:
+            g[-3:] -= mm @ f[3 + 3 * i : 6 + 3 * i]
+        return g
+
+    return transform
 
 
 def _end_measure(cond: EndCondition, res, links_of_window):
@@ -351,13 +445,21 @@ def _state_links(state, lo, hi):
     return np.stack([c[lo:hi] for c in state.links], axis=1)
 
 
-def _measure(state, f, start, end):
-    """(max over all equations, max interpolation angle) of the residual vector ``f``."""
+def _measure(state, f, start, end, ends=None):
+    """(max over all equations, max interpolation angle) of the residual vector ``f``.
+
+    ``ends``: the end rows at the state's controls (their link windows), or None.
+    """
     r = f[3:-3]
     interp = float(np.sqrt(np.max(r[0::3] ** 2 + r[1::3] ** 2 + r[2::3] ** 2))) if r.size else 0.0
     m = state.link_t2.size
-    es = _end_measure(start, f[:3], lambda: _state_links(state, 0, start.link_width))
-    ee = _end_measure(end, f[-3:], lambda: _state_links(state, m - end.link_width, m))
+    if ends is None or ends[4] is None:
+        ws = lambda: _state_links(state, 0, start.link_width)  # noqa: E731
+        we = lambda: _state_links(state, m - end.link_width, m)  # noqa: E731
+    else:
+        ws, we = (lambda: ends[4]), (lambda: ends[5])
+    es = _end_measure(start, f[:3], ws)
+    ee = _end_measure(end, f[-3:], we)
     return max(interp, es, ee), interp
 
 
@@ -380,16 +482,36 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
     floor), else :class:`ConvergenceError` is raised.
     """
     fit = _fastfit.Interpolation(data, a, b)
+    end_rows = _endrows.EndRows(start, end)
     state = fit.state(np.asarray(controls, dtype=float).T)
-    f = _residual_from_state(state, start, end)
-    meas, interp = _measure(state, f, start, end)
+    # End residuals and Jacobian rows together: one kernel pass per trial point.
+    ends = end_rows.evaluate(state.qc.T)
+    f = _residual_from_state(state, start, end, ends)
+    meas, interp = _measure(state, f, start, end, ends)
     history = [meas]
+    eliminate = eliminated_rows(start)
     for it in range(1, max_iter + 1):
         if history[-1] <= tol:
             return SolveResult(state.qc.T.copy(), it - 1, history)
         # Interpolation rows without their left factor J_r^-1(r_i): same step.
-        ab, band = _banded_system_from_state(state, start, end, left_jr_inv=False)
-        _, _, dx, info = dgbsv(band, band, ab, -f, overwrite_ab=True)
+        if eliminate:
+            try:
+                ab, band, transform = _banded_system_from_state(
+                    state, start, end, left_jr_inv=False, ends=ends, eliminate=True
+                )
+            except np.linalg.LinAlgError:
+                raise ConvergenceError(
+                    "Newton step failed: singular Jacobian (a block used to reduce the "
+                    "end rows is singular)",
+                    iterations=it - 1,
+                    residual=history[-1],
+                    history=history,
+                ) from None
+            rhs = transform(f)
+        else:
+            ab, band = _banded_system_from_state(state, start, end, left_jr_inv=False, ends=ends)
+            rhs = f
+        _, _, dx, info = dgbsv(band, band, ab, -rhs, overwrite_ab=True)
         if info != 0 or not np.all(np.isfinite(dx)):
             why = (
                 f"singular Jacobian (LAPACK gbsv info={info})"
@@ -415,7 +537,8 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
                     residual=history[-1],
                     history=history,
                 )
-            f_trial = _residual_from_state(trial, start, end)
+            ends_trial = end_rows.evaluate(trial.qc.T)
+            f_trial = _residual_from_state(trial, start, end, ends_trial)
             if _norm(f_trial) < norm0:
                 break
             step *= 0.5
@@ -431,8 +554,8 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
                 residual=history[-1],
                 history=history,
             )
-        state, f = trial, f_trial
-        meas, interp = _measure(state, f, start, end)
+        state, f, ends = trial, f_trial, ends_trial
+        meas, interp = _measure(state, f, start, end, ends)
         history.append(meas)
     q = state.qc.T.copy()
     if history[-1] <= tol:

@@ -85,6 +85,33 @@ def _end_conditions(boundary, w0, w1, q, coeffs, h):
     )
 
 
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("boundary,w0,w1", NEWTON_CASES)
+def test_end_rows_match_reference(boundary, w0, w1, kind):
+    # Both ends in one pass (_endrows) against the reference residual and complex step.
+    from quatspline._endrows import EndRows
+    from quatspline.solvers import _end_rows
+
+    t, data, coeffs, a, b = _problem(12, 6, 0.25)
+    q = _controls(data, kind, 7)
+    targets = _controls(data, "perturbed", 8)
+    start, end = _end_conditions(boundary, w0, w1, targets, coeffs, np.diff(t))
+    rs, re, js, je, ls, le = EndRows(start, end).evaluate(q)
+    for cond, res, jac, window in (
+        (start, rs, js, q[: start.width]),
+        (end, re, je, q[-end.width :]),
+    ):
+        np.testing.assert_allclose(res, cond.residual(window[None])[0], rtol=0, atol=2e-14)
+        ref = _end_rows(cond, window)
+        assert jac.shape == ref.shape
+        np.testing.assert_allclose(jac, ref, rtol=0, atol=1e-12 * max(1.0, np.max(np.abs(ref))))
+    if boundary == "paper":
+        assert ls is None and le is None
+    else:
+        np.testing.assert_allclose(ls, link_vectors(q[: start.width]), rtol=0, atol=2e-15)
+        np.testing.assert_allclose(le, link_vectors(q[-end.width :]), rtol=0, atol=2e-15)
+
+
 @pytest.mark.parametrize("boundary,w0,w1", NEWTON_CASES)
 def test_banded_system_and_residual_vector_match_reference(boundary, w0, w1):
     t, data, coeffs, a, b = _problem(12, 4, 0.25)
@@ -219,3 +246,69 @@ def test_rows_without_left_jr_inv_give_the_same_newton_step(boundary, w0, w1):
     dx = dgbsv(band, band, scaled, -f)[2]
     assert np.max(np.abs(f[3:-3])) > 1e-2  # far from the solution: J_r(r_i) is not I
     np.testing.assert_allclose(dx, dx_ref, rtol=0, atol=1e-12 * np.max(np.abs(dx_ref)))
+
+
+ELIMINATED_CASES = [
+    (*case, n)
+    for case in NEWTON_CASES[1:]
+    for n in (2, 3, 4, 5, 6, 15)
+    if case[0] != "not-a-knot" or n >= 4  # not-a-knot needs 4 points
+]
+
+
+@pytest.mark.parametrize("boundary,w0,w1,n", ELIMINATED_CASES)
+def test_eliminated_end_rows_give_the_same_newton_step(boundary, w0, w1, n):
+    # End rows reduced to two block columns: bandwidth 5 instead of 8 (natural,
+    # clamped) or 14 (not-a-knot).
+    from scipy.linalg.lapack import dgbsv
+
+    from quatspline._endrows import EndRows
+    from quatspline.solvers import eliminated_rows
+
+    t, data, coeffs, a, b = _problem(n, 15, 0.25)
+    q = _controls(data, "perturbed", 16)
+    start, end = _end_conditions(boundary, w0, w1, q, coeffs, np.diff(t))
+    assert eliminated_rows(start)
+    f = _residual_vector(q, data, a, b, start, end)
+    ref, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
+    dx_ref = dgbsv(band, band, ref, -f)[2]
+    state = _fastfit.Interpolation(data, a, b).state(q.T)
+    ends = EndRows(start, end).evaluate(q)
+    for left in (True, False):
+        ab, band_e, transform = _banded_system_from_state(
+            state, start, end, left_jr_inv=left, ends=ends, eliminate=True
+        )
+        assert band_e == 5 < band
+        dx = dgbsv(band_e, band_e, ab, -transform(f))[2]
+        np.testing.assert_allclose(dx, dx_ref, rtol=0, atol=1e-12 * np.max(np.abs(dx_ref)))
+
+
+def test_singular_reducing_block_falls_back_to_free_links(monkeypatch):
+    # A singular block in the end-row reduction is a ConvergenceError of the
+    # shortest-arc Newton (not a LinAlgError): the free-link Newton takes over.
+    from quatspline import solvers
+
+    t, r = smooth_path(12, seed=3, step=0.2)
+    ref = QuaternionBSpline(t, r, boundary="natural")
+
+    def singular(*args):
+        raise np.linalg.LinAlgError("Singular matrix")
+
+    monkeypatch.setattr(solvers, "_write_eliminated_end_rows", singular)
+    with pytest.raises(ConvergenceError, match="singular Jacobian"):
+        guess = np.concatenate([ref._data[:1], ref._data, ref._data[-1:]])
+        solvers.newton(guess, ref._data, *_weights(t), *_natural_ends(t), 1e-14, 50)
+    s = QuaternionBSpline(t, r, boundary="natural")
+    assert s.residual < 1e-12
+    tq = np.linspace(t[0], t[-1], 40)
+    angle = rotation_angle(_quat.mul(_quat.conj(s(tq).as_quat()), ref(tq).as_quat()))
+    assert np.max(angle) < 1e-10
+
+
+def _weights(t):
+    return interpolation_weights(cumulative_basis(extend_knots(t)))
+
+
+def _natural_ends(t):
+    coeffs = cumulative_basis(extend_knots(t))
+    return tuple(EndCondition("natural", side, coeffs, np.diff(t)) for side in ("start", "end"))
