@@ -2,6 +2,7 @@
 # Numbers stored exactly as published (metres); converted to mm on load.
 # Chrono point names: SPINDLE, LCA_F, LCA_B, LCA_U, SHOCK_C, SHOCK_U, TIEROD_C, TIEROD_U.
 name: bmw_e90_front
+label: BMW E90 front strut (Chrono)     # in figure titles and the report
 type: macpherson
 description: >
   Second mechanism of the study: a MacPherson strut. The strut axis (SHOCK_U -> SHOCK_C at

@@ -13,6 +13,7 @@ the README's pipeline line (`.ci/run` runs it first); commands that need them
 are skipped otherwise.
 """
 
+import importlib.util
 import os
 import re
 import shutil
@@ -40,6 +41,11 @@ ELSEWHERE = [
         "timings take minutes; `snakemake benchmarks` runs them (-n here)",
     ),
     (r"^pytest$", "the test line itself"),
+    (
+        r"^apt-get install",
+        "a one-time system set-up (apt, and `pip install -e` would re-point the running venv "
+        "at the temporary clone); the screenshot command after it is run when chromium is there",
+    ),
 ]
 # (pattern, reason): commands run as a dry run (`-n`).
 DRY_RUN = [
@@ -129,8 +135,12 @@ def test_readme_command(clone, cmd):
     why = _match(ELSEWHERE, text)
     if why:
         pytest.skip(why)
-    if text.startswith("chromium") and shutil.which("chromium") is None:
+    if (text.startswith("chromium") or "screenshot_rrd.py" in text) and shutil.which(
+        "chromium"
+    ) is None:
         pytest.skip("chromium is not installed (apt-get install chromium)")
+    if "screenshot_rrd.py" in text and importlib.util.find_spec("websocket") is None:
+        pytest.skip("websocket-client is not installed (the `screenshots` extra)")
     if NEEDS_FULL_GRID.search(text) and not full:
         pytest.skip(
             "needs the full grid's results/ from the committed config: run "

@@ -110,7 +110,9 @@ REPORT_TABLES = {
     "robustness": "Solver robustness, per case",
 }
 # The landing page's headline figures (RESULTS/figures/), captions from workflow/report/.
-HEADLINE_FIGURES = ["fig3_error", "fig4_error_zoom", "peers", "geometries"]
+HEADLINE_FIGURES = ["fig3_error", "fig4_error_zoom", "peers", "geometries"] + (
+    ["design_points_vs_tolerance"] if config.get("design") else []
+)
 
 
 def geometry_category(wildcards):

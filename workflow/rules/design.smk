@@ -29,14 +29,17 @@ rule design_figures:
         tables=[f"{RESULTS}/design/{g}_tables.csv" for g in GEOMETRIES],
         code=lib("study/design_figures.py", "study/plotting.py", "study/*.mplstyle"),
     output:
-        points=report(f"{RESULTS}/figures/design_points_vs_tolerance.png", category="Figures",
-                      caption="../report/design_points_vs_tolerance.rst"),
+        points=study_report(f"{RESULTS}/figures/design_points_vs_tolerance.png", "Table design",
+                            "points needed per tolerance",
+                            "../report/design_points_vs_tolerance.rst"),
         points_extra=[f"{RESULTS}/figures/design_points_vs_tolerance.{e}" for e in ("pdf", "csv")],
-        errors=report(f"{RESULTS}/figures/design_errors.png", category="Figures",
-                      caption="../report/design_errors.rst"),
+        errors=study_report(f"{RESULTS}/figures/design_errors.png", "Table design",
+                            "error along the travel of the chosen tables",
+                            "../report/design_errors.rst"),
         errors_extra=[f"{RESULTS}/figures/design_errors.{e}" for e in ("pdf", "csv")],
     params:
         figure_tol=config.get("design", {}).get("figure_tol"),
+        labels={g: geometry_label(config, g) for g in GEOMETRIES},
     log:
         f"{LOGS}/design/figures.log",
     script:

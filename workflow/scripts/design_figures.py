@@ -12,7 +12,13 @@ with open(sm.log[0], "w") as sys.stderr:
     results = pd.concat([pd.read_csv(p) for p in sm.input.results], ignore_index=True)
     errors = pd.concat([pd.read_csv(p) for p in sm.input.errors], ignore_index=True)
     tables = pd.concat([pd.read_csv(p) for p in sm.input.tables], ignore_index=True)
-    figure_points_vs_tolerance(results, Path(sm.output.points).with_suffix(""))
+    labels = dict(sm.params.labels)
+    figure_points_vs_tolerance(results, Path(sm.output.points).with_suffix(""), labels)
     figure_errors(
-        errors, tables, results, Path(sm.output.errors).with_suffix(""), float(sm.params.figure_tol)
+        errors,
+        tables,
+        results,
+        Path(sm.output.errors).with_suffix(""),
+        float(sm.params.figure_tol),
+        labels,
     )

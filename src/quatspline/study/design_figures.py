@@ -38,11 +38,11 @@ def _legend(fig, strategies, boundaries):
     fig.legend(handles=handles, loc="outside right center", fontsize="small")
 
 
-def figure_points_vs_tolerance(results: pd.DataFrame, stem):
+def figure_points_vs_tolerance(results: pd.DataFrame, stem, labels: dict | None = None):
     """Log-log figure of the table points needed against the tolerance.
 
     One line per strategy x boundary, one panel per geometry; the paper's
-    method drawn thick in black.
+    method drawn thick in black. ``labels`` maps a geometry to its display name.
     """
     geometries = list(dict.fromkeys(results.geometry))
     strategies = list(dict.fromkeys(results.strategy))
@@ -75,7 +75,7 @@ def figure_points_vs_tolerance(results: pd.DataFrame, stem):
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.invert_xaxis()
-            ax.set_title(geometry)
+            ax.set_title((labels or {}).get(geometry, geometry))
             ax.set_xlabel("tolerance, max angle error (rad)")
             ax.grid(True, which="major", alpha=0.4)
         axes[0][0].set_ylabel("table points needed, n")
@@ -93,12 +93,17 @@ def _interval_envelope(travel_mm, err, points):
 
 
 def figure_errors(
-    errors: pd.DataFrame, tables: pd.DataFrame, results: pd.DataFrame, stem, tol: float
+    errors: pd.DataFrame,
+    tables: pd.DataFrame,
+    results: pd.DataFrame,
+    stem,
+    tol: float,
+    labels: dict | None = None,
 ):
     """Error along the travel of the chosen tables at ``tol``.
 
     Per geometry, for each strategy its smallest table (best end conditions),
-    and the paper's method.
+    and the paper's method. ``labels`` maps a geometry to its display name.
 
     Drawn as the envelope of the error humps: in each table interval, the max of
     the dense samples there (a step); the plotted data are these envelopes.
@@ -153,7 +158,7 @@ def figure_errors(
             ax.axhline(tol, color="0.4", lw=0.8, ls="--")
             ax.set_yscale("log")
             ax.set_ylim(tol * 1e-5, tol * 2.0)
-            ax.set_title(geometry)
+            ax.set_title((labels or {}).get(geometry, geometry))
             ax.set_xlabel("wheel travel (mm)")
             ax.legend(
                 fontsize="x-small",
