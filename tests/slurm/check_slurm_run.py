@@ -11,16 +11,14 @@
 Usage: python check_slurm_run.py SNAKEMAKE_LOG SLURM_WORKDIR LOCAL_WORKDIR
 """
 
-import io
 import re
 import subprocess
 import sys
 from datetime import datetime, timedelta
 from pathlib import Path
 
-import pandas as pd
+from quatspline.study.regression import csv_without_timings
 
-TIMING_COLUMNS = {"fit_seconds"}
 COMPARED = {".csv", ".png", ".pdf", ".md", ".json"}
 
 JOB = re.compile(r"^(local)?rule (\w+):\n(?:    .*\n)*?    jobid: (\d+)$", re.M)
@@ -116,14 +114,6 @@ def check_jobs(log_text):
     return problems
 
 
-def _csv_without_timings(path):
-    df = pd.read_csv(path)
-    df = df.drop(columns=[c for c in df.columns if c in TIMING_COLUMNS])
-    buf = io.StringIO()
-    df.to_csv(buf, index=False)
-    return buf.getvalue()
-
-
 def compare_results(slurm_dir, local_dir):
     """Problems where the Slurm run's results differ from the local run's (empty: none)."""
     def files(root):
@@ -139,7 +129,7 @@ def compare_results(slurm_dir, local_dir):
         x, y = slurm_dir / rel, local_dir / rel
         if x.read_bytes() == y.read_bytes():
             continue
-        if x.suffix == ".csv" and _csv_without_timings(x) == _csv_without_timings(y):
+        if x.suffix == ".csv" and csv_without_timings(x) == csv_without_timings(y):
             continue
         problems.append(f"differs from the local run: {rel}")
     print(f"  {len(a & b)} result files compared with the local run")

@@ -1,21 +1,10 @@
-import io
-
-import pandas as pd
 import pytest
 from conftest import SMALL, make_workdir, snakemake
 
+from quatspline.study.regression import csv_without_timings
+
 pytestmark = pytest.mark.pipeline
 
-# Wall-clock measurements: the only values allowed to differ between runs.
-TIMING_COLUMNS = {"fit_seconds"}
-
-
-def _csv_without_timings(path):
-    df = pd.read_csv(path)
-    df = df.drop(columns=[c for c in df.columns if c in TIMING_COLUMNS])
-    buf = io.StringIO()
-    df.to_csv(buf, index=False)
-    return buf.getvalue()
 
 
 def test_two_runs_give_byte_identical_outputs(small_run, tmp_path):
@@ -37,7 +26,7 @@ def test_two_runs_give_byte_identical_outputs(small_run, tmp_path):
         a, b = small_run / rel, again / rel
         if a.read_bytes() == b.read_bytes():
             continue
-        if a.suffix == ".csv" and _csv_without_timings(a) == _csv_without_timings(b):
+        if a.suffix == ".csv" and csv_without_timings(a) == csv_without_timings(b):
             continue  # only the fit timings differ
         differing.append(str(rel))
     assert not differing, differing

@@ -15,7 +15,24 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-__all__ = ["TABLES", "compare_tables", "compare_png", "config_mismatch", "baseline_files"]
+__all__ = [
+    "TABLES",
+    "TIMING_COLUMNS",
+    "baseline_files",
+    "compare_png",
+    "compare_tables",
+    "config_mismatch",
+    "csv_without_timings",
+]
+
+#: Wall-clock measurements: the only values allowed to differ between two runs.
+TIMING_COLUMNS = frozenset({"fit_seconds"})
+
+
+def csv_without_timings(path) -> str:
+    """The CSV at ``path`` as text without its :data:`TIMING_COLUMNS` (for byte comparison)."""
+    df = pd.read_csv(path)
+    return df.drop(columns=[c for c in df.columns if c in TIMING_COLUMNS]).to_csv(index=False)
 
 #: Per table (glob relative to results/): key columns, exactly compared columns,
 #: skipped columns. Everything else is compared with rtol/atol.

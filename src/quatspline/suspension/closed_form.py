@@ -60,6 +60,21 @@ _DEGENERATE = 1e-9
 _TANGENT = 1e-6
 
 
+def lower_arm_circle(gx: dict):
+    """The lower ball joint's circle about the lower-arm pivot axis (rear -> front).
+
+    From working-precision hardpoints ``gx`` (mm): the unit axis ``u``, the
+    radius vector ``r_perp`` of the design pose perpendicular to ``u``,
+    ``q = u x r_perp`` and the design-pose ball joint ``l0``; the ball joint at
+    lower-arm angle theta is ``l0 + (cos theta - 1) r_perp + sin theta q``.
+    """
+    ux = gx["lower_arm_front"] - gx["lower_arm_rear"]
+    u = ux / np.sqrt(np.dot(ux, ux))
+    rx = gx["lower_ball_joint"] - gx["lower_arm_front"]
+    r_perp = rx - np.dot(rx, u) * u
+    return u, r_perp, np.cross(u, r_perp), gx["lower_ball_joint"]
+
+
 def _signed_height(p, c1, c2, c3) -> float:
     n = np.cross(c2 - c1, c3 - c1)
     return float(np.dot(p - c1, n) / np.linalg.norm(n))
@@ -136,12 +151,7 @@ class ClosedFormChain:
         # Working-precision copies of everything evaluate() uses.
         x = WORKING_DTYPE
         gx = {k: np.asarray(v, dtype=x) for k, v in g.items()}
-        ux = gx["lower_arm_front"] - gx["lower_arm_rear"]
-        self.u = ux / np.sqrt(np.dot(ux, ux))
-        rx = gx["lower_ball_joint"] - gx["lower_arm_front"]
-        self.r_perp = rx - np.dot(rx, self.u) * self.u
-        self.q = np.cross(self.u, self.r_perp)
-        self.l0 = gx["lower_ball_joint"]
+        self.u, self.r_perp, self.q, self.l0 = lower_arm_circle(gx)
         self.uca = (gx["upper_arm_front"], gx["upper_arm_rear"])
         self.tri = gx["tie_rod_inner"]
         self.w0 = gx["wheel_center"] - self.l0

@@ -42,7 +42,12 @@ from types import SimpleNamespace
 import numpy as np
 
 from quatspline.suspension import _vec
-from quatspline.suspension.closed_form import _DEGENERATE, _TANGENT, WORKING_DTYPE
+from quatspline.suspension.closed_form import (
+    _DEGENERATE,
+    _TANGENT,
+    WORKING_DTYPE,
+    lower_arm_circle,
+)
 from quatspline.suspension.geometry import Geometry
 from quatspline.suspension.kinematics import SuspensionCorner
 
@@ -103,12 +108,7 @@ class MacPhersonChain:
 
         x = WORKING_DTYPE
         gx = {k: np.asarray(v, dtype=x) for k, v in g.items()}
-        ux = gx["lower_arm_front"] - gx["lower_arm_rear"]
-        self.u = ux / np.sqrt(np.dot(ux, ux))
-        rx = gx["lower_ball_joint"] - gx["lower_arm_front"]
-        self.r_perp = rx - np.dot(rx, self.u) * self.u
-        self.q = np.cross(self.u, self.r_perp)
-        self.l0 = gx["lower_ball_joint"]
+        self.u, self.r_perp, self.q, self.l0 = lower_arm_circle(gx)
         self.top = gx["strut_top"]
         self.tri = gx["tie_rod_inner"]
         dx = gx["strut_top"] - gx["strut_lower"]
