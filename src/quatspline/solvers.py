@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg.lapack import dgbsv
 
-from quatspline import _endrows, _fastfit, _quat, _sweep
+from quatspline import _compiled, _endrows, _fastfit, _quat, _sweep
 from quatspline._so3poly import LinkFunctions
 from quatspline.boundary import EndCondition
 from quatspline.errors import ConvergenceError
@@ -68,13 +68,17 @@ def _check_links(link_t2, iterations, history):
     # link_t2: squared link angles (rad^2).
     worst = float(np.sqrt(np.max(link_t2))) if link_t2.size else 0.0
     if not np.isfinite(worst) or worst > MAX_LINK_ANGLE:
-        raise ConvergenceError(
-            f"diverged: a step between neighbouring control points reached {worst:.6g} rad "
-            "(the shortest arc is undefined near pi); the data are too coarse for this curve",
-            iterations=iterations,
-            residual=history[-1] if history else None,
-            history=history,
-        )
+        raise _links_error(worst, iterations, history)
+
+
+def _links_error(worst, iterations, history):
+    return ConvergenceError(
+        f"diverged: a step between neighbouring control points reached {worst:.6g} rad "
+        "(the shortest arc is undefined near pi); the data are too coarse for this curve",
+        iterations=iterations,
+        residual=history[-1] if history else None,
+        history=history,
+    )
 
 
 def interpolation_residual(controls, data, a, b):
@@ -129,6 +133,21 @@ def fixed_point(data, a, b, start, end, tol, max_iter=None):
     adaptive = max_iter is None
     budget = FIXED_POINT_SWEEPS if adaptive else max_iter
     q = np.concatenate([start[None], data, end[None]])
+    kernels = _compiled.kernels()
+    if kernels is not None:
+        status, q, sweep, hist, worst = kernels.fixed_point(
+            q, np.ascontiguousarray(data), a, b, float(tol), int(budget), adaptive,
+            FIXED_POINT_MAX_SWEEPS, _STALL_WINDOW, _DIVERGE_AFTER, _RATE_WINDOW, MAX_LINK_ANGLE,
+        )  # fmt: skip
+        history = hist.tolist()
+        if status == kernels.OK:
+            return SolveResult(q, sweep, history)
+        reason = {
+            kernels.LINK_NEAR_PI: "links",
+            kernels.STALLED: "stalled",
+            kernels.DIVERGED: "diverged",
+        }.get(status, "budget")
+        raise _fixed_point_error(reason, sweep, history, tol, worst)
     fit = _fastfit.Interpolation(data, a, b)
     history = [_max_angle(interpolation_residual(q, data, a, b))]
     q_list = [tuple(r) for r in q.tolist()]
@@ -155,34 +174,39 @@ def fixed_point(data, a, b, start, end, tol, max_iter=None):
         _check_links(state.link_t2, sweep, history)
         # No new minimum in a whole window: the iteration does not contract.
         if sweep > _STALL_WINDOW and min(history[-_STALL_WINDOW:]) >= min(history[:-_STALL_WINDOW]):
-            raise ConvergenceError(
-                f"fixed-point iteration (eq. 14) stalled: no progress in {_STALL_WINDOW} "
-                f"sweeps, residual {res:.3g} rad after {sweep} sweeps; solver='newton' "
-                "solves the same equations",
-                iterations=sweep,
-                residual=res,
-                history=history,
-            )
+            raise _fixed_point_error("stalled", sweep, history, tol)
         # A converging sweep (even at contraction 0.99) is below the initial guess's
         # residual after _DIVERGE_AFTER sweeps; one that is not has left it for good.
         grown = sweep >= _DIVERGE_AFTER and res > history[0]
         if not np.isfinite(res) or grown or (res > 1e3 * history[0] and res > 1e-3):
-            raise ConvergenceError(
-                f"fixed-point iteration (eq. 14) diverged: residual {res:.3g} rad "
-                f"after {sweep} sweeps (initial {history[0]:.3g} rad)",
-                iterations=sweep,
-                residual=res,
-                history=history,
-            )
-    rho = contraction(history)
-    hint = f"; measured contraction {rho:.6f} per sweep" if np.isfinite(rho) else ""
-    raise ConvergenceError(
-        f"fixed-point iteration (eq. 14) did not reach tol={tol:g} rad in {sweep} sweeps; "
-        f"residual {history[-1]:.3g} rad{hint}; solver='newton' solves the same equations",
-        iterations=sweep,
-        residual=history[-1],
-        history=history,
-    )
+            raise _fixed_point_error("diverged", sweep, history, tol)
+    raise _fixed_point_error("budget", sweep, history, tol)
+
+
+def _fixed_point_error(reason, sweep, history, tol, worst=None):
+    """The :class:`ConvergenceError` of a failed fixed point (both paths)."""
+    res = history[-1]
+    if reason == "links":
+        return _links_error(worst, sweep, history)
+    if reason == "stalled":
+        msg = (
+            f"fixed-point iteration (eq. 14) stalled: no progress in {_STALL_WINDOW} "
+            f"sweeps, residual {res:.3g} rad after {sweep} sweeps; solver='newton' "
+            "solves the same equations"
+        )
+    elif reason == "diverged":
+        msg = (
+            f"fixed-point iteration (eq. 14) diverged: residual {res:.3g} rad "
+            f"after {sweep} sweeps (initial {history[0]:.3g} rad)"
+        )
+    else:
+        rho = contraction(history)
+        hint = f"; measured contraction {rho:.6f} per sweep" if np.isfinite(rho) else ""
+        msg = (
+            f"fixed-point iteration (eq. 14) did not reach tol={tol:g} rad in {sweep} sweeps; "
+            f"residual {res:.3g} rad{hint}; solver='newton' solves the same equations"
+        )
+    return ConvergenceError(msg, iterations=sweep, residual=res, history=history)
 
 
 def _interpolation_blocks(controls, data, a, b, residual):
@@ -481,6 +505,17 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
     and its end conditions hold to ``ROUNDING_FLOOR * tol`` (the rounding
     floor), else :class:`ConvergenceError` is raised.
     """
+    kernels = _compiled.kernels()
+    if kernels is not None:
+        m = data.shape[0] + 2
+        status, q, it, hist = kernels.newton(
+            np.ascontiguousarray(controls, dtype=float), np.ascontiguousarray(data), a, b,
+            *_compiled.newton_arguments(start, end), _bandwidth(start, end, m), float(tol),
+            int(max_iter), MAX_LINK_ANGLE, ROUNDING_FLOOR,
+        )  # fmt: skip
+        if status == kernels.OK:
+            return SolveResult(q, int(it), hist.tolist())
+        # Failed: the numpy path below gives the documented error (or hands over).
     fit = _fastfit.Interpolation(data, a, b)
     end_rows = _endrows.EndRows(start, end)
     state = fit.state(np.asarray(controls, dtype=float).T)

@@ -19,6 +19,12 @@ from quatspline.solvers import (
 )
 
 
+@pytest.fixture(autouse=True)
+def numpy_path(monkeypatch):
+    # These tests are about the numpy kernels: keep the compiled solves out.
+    monkeypatch.setenv("QUATSPLINE_COMPILED", "0")
+
+
 def _problem(n, seed, step, ratio=3.0):
     t, r = smooth_path(n, seed=seed, step=step, ratio=ratio)
     coeffs = cumulative_basis(extend_knots(t))

@@ -1,0 +1,802 @@
+r"""Compiled (numba) solves of the interpolation conditions: Newton and eq. (14).
+
+The same equations, steps and stopping rules as :func:`quatspline.solvers.newton`
+and :func:`quatspline.solvers.fixed_point`, written as loops on floats and
+compiled with numba, so a fit at table sizes (n = 33..100) costs microseconds
+per Newton step instead of the ~150 numpy calls of the vectorised kernels.
+Imported only through :mod:`quatspline._compiled` (numba is optional).
+
+Layout: control points ``q`` (n + 2, 4), array position ``c`` holding
+``q_{c-1}``; data ``Q`` (n, 4); all quaternions scalar-last ``(x, y, z, w)``.
+Links ``Omega_c = log(q_{c-1}^{-1} q_c)`` (n + 1, 3), rotation vectors in rad;
+the perturbation of a control point is on the right, ``q_c <- q_c exp(x_c)``.
+
+Newton (shortest-arc links), per step:
+
+* residual vector ``f``: start condition, ``r_0 .. r_{n-1}``, end condition
+  (:mod:`quatspline.boundary`);
+* interpolation rows without their common left factor ``J_r^-1(r_i)`` (the
+  same step, see :meth:`quatspline._fastfit.State.blocks`):
+  ``X_0 = R(B)^T (R(A)^T - G_1 R(D_i)^T)``, ``X_2 = G_2``,
+  ``X_1 = I - X_0 - X_2`` with ``A = exp(a_i Omega_i)``,
+  ``B = exp(b_i Omega_{i+1})``, ``D_i = exp(Omega_i)``,
+  ``G_1 = a_i J_r(a_i Omega_i) J_r^-1(Omega_i)``, ``G_2`` likewise;
+* end rows: ``J_r^-1(r)`` for ``"paper"``; the complex step through the
+  angular-rate recurrence of :mod:`quatspline._kernel` for the derivative
+  conditions, with the link perturbations of
+  :meth:`quatspline._endrows.EndRows._stepped_links`;
+* one banded LU solve with partial pivoting (LAPACK ``gbtf2``/``gbtrs``,
+  written out), bandwidth ``3 max(1, end-row reach) + 2``;
+* the step halved until ``|f|`` decreases (up to 30 times).
+
+Status codes returned: :data:`OK` and the failures below; on a failure the
+caller reruns the reference (numpy) path, which raises the documented error.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+OK, LINK_NEAR_PI, SINGULAR, STAGNATED, MAX_ITER = 0, 1, 2, 3, 4
+# Fixed-point failures (besides LINK_NEAR_PI and MAX_ITER, the budget).
+STALLED, DIVERGED = 5, 6
+
+_SMALL = 1e-6  # series thresholds of quatspline._quat / _fastfit / _so3poly
+_H = 1e-30  # complex step
+KIND_PAPER, KIND_NATURAL, KIND_CLAMPED, KIND_NOT_A_KNOT = 0, 1, 2, 3
+
+_jit = njit(cache=True, nogil=True, error_model="numpy")
+
+
+@_jit
+def _qmul(ax, ay, az, aw, bx, by, bz, bw):
+    return (
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+        aw * bw - ax * bx - ay * by - az * bz,
+    )
+
+
+@_jit
+def _qlog(x, y, z, w):
+    """Shortest-arc rotation vector of a unit quaternion (``q`` and ``-q`` alike)."""
+    if w < 0.0:
+        x, y, z, w = -x, -y, -z, -w
+    s2 = x * x + y * y + z * z
+    if s2 < _SMALL * (w * w):
+        y2 = s2 / (w * w)
+        f = (2.0 / w) * (1.0 - y2 / 3.0 + y2 * y2 / 5.0 - y2 * y2 * y2 / 7.0)
+    else:
+        s = math.sqrt(s2)
+        f = 2.0 * math.atan2(s, w) / s
+    return x * f, y * f, z * f
+
+
+@_jit
+def _qexp(vx, vy, vz, s):
+    """Unit quaternion of ``s v`` (half-angle series below ``(s theta)^2 = 1e-6``)."""
+    x2 = s * s * (vx * vx + vy * vy + vz * vz)
+    if x2 < _SMALL:
+        c = 1.0 - x2 / 8.0 + x2 * x2 / 384.0
+        k = (0.5 - x2 / 48.0 + x2 * x2 / 3840.0) * s
+    else:
+        x = math.sqrt(x2)
+        c = math.cos(0.5 * x)
+        k = math.sin(0.5 * x) / x * s
+    return vx * k, vy * k, vz * k, c
+
+
+@_jit
+def _max_nan(worst, v):
+    """``max(worst, v)`` that keeps a NaN (as ``np.max``)."""
+    if worst != worst:
+        return worst
+    if v != v or v > worst:
+        return v
+    return worst
+
+
+@_jit
+def _state(q, data, a, b, links, res):
+    """Links (n + 1, 3) and interpolation residuals ``r_i`` (n, 3) at controls ``q``."""
+    m = q.shape[0]
+    for c in range(m - 1):
+        d = _qmul(
+            -q[c, 0],
+            -q[c, 1],
+            -q[c, 2],
+            q[c, 3],
+            q[c + 1, 0],
+            q[c + 1, 1],
+            q[c + 1, 2],
+            q[c + 1, 3],
+        )
+        links[c, 0], links[c, 1], links[c, 2] = _qlog(d[0], d[1], d[2], d[3])
+    worst = 0.0
+    for i in range(data.shape[0]):
+        ea = _qexp(links[i, 0], links[i, 1], links[i, 2], a[i])
+        eb = _qexp(links[i + 1, 0], links[i + 1, 1], links[i + 1, 2], b[i])
+        p = _qmul(q[i, 0], q[i, 1], q[i, 2], q[i, 3], ea[0], ea[1], ea[2], ea[3])
+        p = _qmul(p[0], p[1], p[2], p[3], eb[0], eb[1], eb[2], eb[3])
+        r = _qmul(-data[i, 0], -data[i, 1], -data[i, 2], data[i, 3], p[0], p[1], p[2], p[3])
+        res[i, 0], res[i, 1], res[i, 2] = _qlog(r[0], r[1], r[2], r[3])
+        worst = _max_nan(worst, res[i, 0] ** 2 + res[i, 1] ** 2 + res[i, 2] ** 2)
+    return math.sqrt(worst)
+
+
+@_jit
+def _links_ok(links, max_angle):
+    lim = max_angle * max_angle
+    for c in range(links.shape[0]):
+        t2 = links[c, 0] ** 2 + links[c, 1] ** 2 + links[c, 2] ** 2
+        if not t2 < lim:  # also NaN and inf
+            return False
+    return True
+
+
+@_jit
+def _scaled(t2, s):
+    """``A_s = sin(s theta)/theta``, ``B_s = (1 - cos s theta)/theta^2``, ``C_s`` (theta^-3)."""
+    x2 = s * s * t2
+    if x2 < _SMALL:
+        return (
+            s * (1.0 - x2 / 6.0 + x2 * x2 / 120.0),
+            s * s * (0.5 - x2 / 24.0 + x2 * x2 / 720.0),
+            s * s * s * (1.0 / 6.0 - x2 / 120.0 + x2 * x2 / 5040.0),
+        )
+    t = math.sqrt(t2)
+    st = s * t
+    sn = math.sin(st)
+    return sn / t, (1.0 - math.cos(st)) / t2, (st - sn) / (t2 * t)
+
+
+@_jit
+def _cj(t2):
+    """``K^2`` coefficient of ``J_r^-1``: ``1/theta^2 - (1 + cos)/(2 theta sin)``."""
+    if t2 < _SMALL:
+        return 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
+    t = math.sqrt(t2)
+    return 1.0 / t2 - (1.0 + math.cos(t)) / (2.0 * t * math.sin(t))
+
+
+@_jit
+def _pmul(t2, x0, x1, x2, y0, y1, y2):
+    """Product of ``x0 I + x1 K + x2 K^2`` and ``y(K)`` (``K^3 = -theta^2 K``)."""
+    return (
+        x0 * y0,
+        x0 * y1 + x1 * y0 - t2 * (x1 * y2 + x2 * y1),
+        x0 * y2 + x1 * y1 + x2 * y0 - t2 * x2 * y2,
+    )
+
+
+@_jit
+def _dense(lx, ly, lz, t2, c0, c1, c2, out):
+    """``out`` (3, 3) = ``c0 I + c1 K + c2 K^2``, ``K = [L]x``, ``K^2 = L L^T - theta^2 I``."""
+    d = c0 - c2 * t2
+    out[0, 0] = d + c2 * lx * lx
+    out[1, 1] = d + c2 * ly * ly
+    out[2, 2] = d + c2 * lz * lz
+    out[0, 1] = c2 * lx * ly - c1 * lz
+    out[1, 0] = c2 * lx * ly + c1 * lz
+    out[0, 2] = c2 * lx * lz + c1 * ly
+    out[2, 0] = c2 * lx * lz - c1 * ly
+    out[1, 2] = c2 * ly * lz - c1 * lx
+    out[2, 1] = c2 * ly * lz + c1 * lx
+
+
+@_jit
+def _jr_inv(v, out):
+    t2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+    _dense(v[0], v[1], v[2], t2, 1.0, 0.5, _cj(t2), out)
+
+
+@_jit
+def _put(ab, kv, row, col, blk):
+    """Block ``blk`` (3, 3) at block (``row``, ``col``): ``A(r, c) = ab[kv + r - c, c]``."""
+    for k in range(3):
+        for c in range(3):
+            rr, cc = 3 * row + k, 3 * col + c
+            ab[kv + rr - cc, cc] = blk[k, c]
+
+
+@_jit
+def _interpolation_rows(q, links, a, b, ab, kv):
+    """Write the blocks of rows ``r_i`` (block row i + 1, columns i, i + 1, i + 2)."""
+    rb = np.empty((3, 3))
+    p1 = np.empty((3, 3))
+    x0 = np.empty((3, 3))
+    x2 = np.empty((3, 3))
+    x1 = np.empty((3, 3))
+    for i in range(a.size):
+        l1x, l1y, l1z = links[i, 0], links[i, 1], links[i, 2]
+        l2x, l2y, l2z = links[i + 1, 0], links[i + 1, 1], links[i + 1, 2]
+        t1 = l1x * l1x + l1y * l1y + l1z * l1z
+        t2 = l2x * l2x + l2y * l2y + l2z * l2z
+        aa, ba, ca = _scaled(t1, a[i])
+        a1, b1, _ = _scaled(t1, 1.0)
+        ab_, bb, cb = _scaled(t2, b[i])
+        g1 = _pmul(t1, a[i], -ba, ca, 1.0, 0.5, _cj(t1))
+        w = _pmul(t1, g1[0], g1[1], g1[2], 1.0, -a1, b1)
+        _dense(l1x, l1y, l1z, t1, 1.0 - w[0], -aa - w[1], ba - w[2], p1)
+        _dense(l2x, l2y, l2z, t2, 1.0, -ab_, bb, rb)
+        g2 = _pmul(t2, b[i], -bb, cb, 1.0, 0.5, _cj(t2))
+        _dense(l2x, l2y, l2z, t2, g2[0], g2[1], g2[2], x2)
+        for r in range(3):
+            for c in range(3):
+                x0[r, c] = rb[r, 0] * p1[0, c] + rb[r, 1] * p1[1, c] + rb[r, 2] * p1[2, c]
+        for r in range(3):
+            for c in range(3):
+                x1[r, c] = (1.0 if r == c else 0.0) - x0[r, c] - x2[r, c]
+        _put(ab, kv, i + 1, i, x0)
+        _put(ab, kv, i + 1, i + 1, x1)
+        _put(ab, kv, i + 1, i + 2, x2)
+
+
+@_jit
+def _cross(ax, ay, az, bx, by, bz):
+    return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+
+
+@_jit
+def _rate(lk, off, beta, order):
+    """Body-frame ``omega^(order - 1)`` (complex 3-tuple) on the links ``lk[off:off + 3]``.
+
+    ``beta`` (4, 3): cumulative basis values and t-derivatives (units of the end
+    spacing); the recurrence of :func:`quatspline._kernel.evaluate`.
+    """
+    zero = 0j
+    wx = wy = wz = zero
+    w1x = w1y = w1z = zero
+    w2x = w2y = w2z = zero
+    for m in range(3):
+        ox, oy, oz = lk[off + m, 0], lk[off + m, 1], lk[off + m, 2]
+        dx, dy, dz = beta[1, m] * ox, beta[1, m] * oy, beta[1, m] * oz
+        d1x, d1y, d1z = beta[2, m] * ox, beta[2, m] * oy, beta[2, m] * oz
+        d2x, d2y, d2z = beta[3, m] * ox, beta[3, m] * oy, beta[3, m] * oz
+        if m == 0:
+            wx, wy, wz = dx, dy, dz
+            w1x, w1y, w1z = d1x, d1y, d1z
+            w2x, w2y, w2z = d2x, d2y, d2z
+            continue
+        # e = exp(beta_0 Omega) (complex half-angle terms, branch on the real part)
+        x2 = beta[0, m] * beta[0, m] * (ox * ox + oy * oy + oz * oz)
+        if x2.real < _SMALL:
+            ec = 1.0 - x2 / 8.0 + x2 * x2 / 384.0
+            ek = (0.5 - x2 / 48.0 + x2 * x2 / 3840.0) * beta[0, m]
+        else:
+            x = np.sqrt(x2)
+            ec = np.cos(0.5 * x)
+            ek = np.sin(0.5 * x) / x * beta[0, m]
+        ux, uy, uz = -ek * ox, -ek * oy, -ek * oz  # R(e)^T v = v + w t + u x t, t = 2 u x v
+        tx, ty, tz = _cross(ux, uy, uz, wx, wy, wz)
+        cx, cy, cz = _cross(ux, uy, uz, 2.0 * tx, 2.0 * ty, 2.0 * tz)
+        y0x, y0y, y0z = wx + 2.0 * ec * tx + cx, wy + 2.0 * ec * ty + cy, wz + 2.0 * ec * tz + cz
+        if order >= 2:
+            tx, ty, tz = _cross(ux, uy, uz, w1x, w1y, w1z)
+            cx, cy, cz = _cross(ux, uy, uz, 2.0 * tx, 2.0 * ty, 2.0 * tz)
+            y1x = w1x + 2.0 * ec * tx + cx
+            y1y = w1y + 2.0 * ec * ty + cy
+            y1z = w1z + 2.0 * ec * tz + cz
+            if order >= 3:
+                tx, ty, tz = _cross(ux, uy, uz, w2x, w2y, w2z)
+                cx, cy, cz = _cross(ux, uy, uz, 2.0 * tx, 2.0 * ty, 2.0 * tz)
+                y2x = w2x + 2.0 * ec * tx + cx
+                y2y = w2y + 2.0 * ec * ty + cy
+                y2z = w2z + 2.0 * ec * tz + cz
+                ax_, ay_, az_ = _cross(y1x, y1y, y1z, dx, dy, dz)
+                bx_, by_, bz_ = _cross(dx, dy, dz, y0x, y0y, y0z)
+                bx_, by_, bz_ = _cross(bx_, by_, bz_, dx, dy, dz)
+                cx_, cy_, cz_ = _cross(y0x, y0y, y0z, d1x, d1y, d1z)
+                w2x = y2x + 2.0 * ax_ - bx_ + cx_ + d2x
+                w2y = y2y + 2.0 * ay_ - by_ + cy_ + d2y
+                w2z = y2z + 2.0 * az_ - bz_ + cz_ + d2z
+            ax_, ay_, az_ = _cross(y0x, y0y, y0z, dx, dy, dz)
+            w1x, w1y, w1z = y1x + ax_ + d1x, y1y + ay_ + d1y, y1z + az_ + d1z
+        wx, wy, wz = y0x + dx, y0y + dy, y0z + dz
+    if order == 1:
+        return wx, wy, wz
+    if order == 2:
+        return w1x, w1y, w1z
+    return w2x, w2y, w2z
+
+
+@_jit
+def _end_value(lk, side, kind, beta, offs, npts, order, target_h):
+    """Complex end residual (3-tuple) from a window of (complex) links."""
+    v0 = _rate(lk, offs[0], beta[0], order)
+    if kind == KIND_NATURAL:
+        return v0
+    if kind == KIND_CLAMPED:
+        return v0[0] - target_h[0], v0[1] - target_h[1], v0[2] - target_h[2]
+    v1 = _rate(lk, offs[1], beta[1], order)
+    if side == 0:
+        return v0[0] - v1[0], v0[1] - v1[1], v0[2] - v1[2]
+    return v1[0] - v0[0], v1[1] - v0[1], v1[2] - v0[2]
+
+
+@_jit
+def _end_scale(window, beta, offs, npts, order, target_scale):
+    """:meth:`quatspline.boundary.EndCondition.scale_links` of a real link window."""
+    total = target_scale
+    for p in range(npts):
+        s = np.zeros(3)
+        for k in range(order):
+            for mm in range(3):
+                o = offs[p] + mm
+                th = math.sqrt(window[o, 0] ** 2 + window[o, 1] ** 2 + window[o, 2] ** 2)
+                s[k] += abs(beta[p, k + 1, mm]) * th
+        scale = s[0]
+        if order >= 2:
+            scale = s[1] + s[0] ** 2
+        if order >= 3:
+            scale = s[2] + 3.0 * s[0] * (s[1] + s[0] ** 2) + s[0] ** 3
+        total += scale
+    return total
+
+
+@_jit
+def _derivative_end(
+    links, lo, hi, side, kind, beta, offs, npts, order, target_h, deps, ndeps, jac, want_jac
+):
+    """Residual (3,) of a derivative end condition on links ``lo:hi``; Jacobian into ``jac``.
+
+    ``jac[k, a, d]``: d residual_k / d x_{deps[a], d} (complex step).
+    """
+    nl = hi - lo
+    lk = np.empty((nl, 3), dtype=np.complex128)
+    for j in range(nl):
+        for k in range(3):
+            lk[j, k] = links[lo + j, k]
+    v = _end_value(lk, side, kind, beta, offs, npts, order, target_h)
+    out = np.empty(3)
+    out[0], out[1], out[2] = v[0].real, v[1].real, v[2].real
+    if not want_jac:
+        return out
+    jinv = np.empty((nl, 3, 3))
+    for j in range(nl):
+        _jr_inv(links[lo + j], jinv[j])
+    for ai in range(ndeps):
+        p = deps[ai]
+        for d in range(3):
+            for j in range(nl):
+                for k in range(3):
+                    lk[j, k] = links[lo + j, k]
+            if p >= 1:
+                for k in range(3):
+                    lk[p - 1, k] += 1j * _H * jinv[p - 1, k, d]
+            if p <= nl - 1:
+                for k in range(3):
+                    lk[p, k] -= 1j * _H * jinv[p, d, k]
+            v = _end_value(lk, side, kind, beta, offs, npts, order, target_h)
+            for k in range(3):
+                jac[k, ai, d] = v[k].imag / _H
+    return out
+
+
+@_jit
+def _ends(
+    q,
+    links,
+    kind,
+    targets,
+    beta,
+    offs,
+    npts,
+    order,
+    target_h,
+    target_scale,
+    deps,
+    ndeps,
+    width,
+    f,
+    ab,
+    kv,
+    want_jac,
+):
+    """End residuals into ``f[:3]``, ``f[-3:]``; their rows into ``ab``; the end measures."""
+    m = q.shape[0]
+    meas = np.empty(2)
+    blk = np.empty((3, 3))
+    if kind == KIND_PAPER:
+        for side in range(2):
+            pos = 0 if side == 0 else m - 1
+            t = targets[side]
+            d = _qmul(-t[0], -t[1], -t[2], t[3], q[pos, 0], q[pos, 1], q[pos, 2], q[pos, 3])
+            r = np.empty(3)
+            r[0], r[1], r[2] = _qlog(d[0], d[1], d[2], d[3])
+            base = 0 if side == 0 else f.size - 3
+            for k in range(3):
+                f[base + k] = r[k]
+            meas[side] = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2)
+            if want_jac:
+                _jr_inv(r, blk)
+                _put(ab, kv, pos, pos, blk)
+        return meas
+    jac = np.empty((3, ndeps, 3))
+    for side in range(2):
+        lo = 0 if side == 0 else m - width
+        hi = lo + width - 1
+        r = _derivative_end(
+            links,
+            lo,
+            hi,
+            side,
+            kind,
+            beta[side],
+            offs[side],
+            npts,
+            order,
+            target_h[side],
+            deps[side],
+            ndeps,
+            jac,
+            want_jac,
+        )
+        base = 0 if side == 0 else f.size - 3
+        for k in range(3):
+            f[base + k] = r[k]
+        scale = _end_scale(links[lo:hi], beta[side], offs[side], npts, order, target_scale[side])
+        meas[side] = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2) / max(1.0, scale)
+        if want_jac:
+            row = 0 if side == 0 else m - 1
+            for ai in range(ndeps):
+                col = lo + deps[side, ai]
+                for k in range(3):
+                    for c in range(3):
+                        rr, cc = 3 * row + k, 3 * col + c
+                        ab[kv + rr - cc, cc] = jac[k, ai, c]
+    return meas
+
+
+@_jit
+def _gbsv(ab, kl, ku, rhs, piv):
+    """Solve the band system in place (partial pivoting; LAPACK gbtf2 + gbtrs). False: singular.
+
+    ``A(i, j) = ab[kl + ku + i - j, j]``; rows ``0 .. kl - 1`` of ``ab`` are the
+    fill-in space and must be zero.
+    """
+    n = ab.shape[1]
+    kv = kl + ku
+    ju = 0
+    for j in range(n):
+        km = min(kl, n - 1 - j)
+        p = 0
+        best = abs(ab[kv, j])
+        for i in range(1, km + 1):
+            v = abs(ab[kv + i, j])
+            if v > best:
+                best, p = v, i
+        piv[j] = j + p
+        if not best > 0.0:  # zero or NaN pivot
+            return False
+        ju = max(ju, min(j + ku + p, n - 1))
+        if p != 0:
+            for c in range(j, ju + 1):
+                r1, r2 = kv + j - c, kv + j + p - c
+                ab[r1, c], ab[r2, c] = ab[r2, c], ab[r1, c]
+        inv = 1.0 / ab[kv, j]
+        for i in range(1, km + 1):
+            ab[kv + i, j] *= inv
+        for c in range(j + 1, ju + 1):
+            ajc = ab[kv + j - c, c]
+            if ajc != 0.0:
+                for i in range(1, km + 1):
+                    ab[kv + j + i - c, c] -= ab[kv + i, j] * ajc
+    for j in range(n - 1):
+        km = min(kl, n - 1 - j)
+        p = piv[j]
+        if p != j:
+            rhs[j], rhs[p] = rhs[p], rhs[j]
+        for i in range(1, km + 1):
+            rhs[j + i] -= ab[kv + i, j] * rhs[j]
+    for c in range(n - 1, -1, -1):
+        rhs[c] /= ab[kv, c]
+        for i in range(max(0, c - kv), c):
+            rhs[i] -= ab[kv + i - c, c] * rhs[c]
+    return True
+
+
+@_jit
+def _norm(f):
+    s = 0.0
+    for v in f:
+        s += v * v
+    return math.sqrt(s)
+
+
+@_jit
+def _evaluate(
+    q,
+    data,
+    a,
+    b,
+    kind,
+    targets,
+    beta,
+    offs,
+    npts,
+    order,
+    target_h,
+    target_scale,
+    deps,
+    ndeps,
+    width,
+    links,
+    res,
+    f,
+    ab,
+    kv,
+    want_jac,
+):
+    """Residual vector ``f`` at ``q`` (and the Jacobian into ``ab``); returns (measure, interp)."""
+    interp = _state(q, data, a, b, links, res)
+    for i in range(res.shape[0]):
+        for k in range(3):
+            f[3 + 3 * i + k] = res[i, k]
+    meas = _ends(
+        q,
+        links,
+        kind,
+        targets,
+        beta,
+        offs,
+        npts,
+        order,
+        target_h,
+        target_scale,
+        deps,
+        ndeps,
+        width,
+        f,
+        ab,
+        kv,
+        want_jac,
+    )
+    return _max_nan(_max_nan(interp, meas[0]), meas[1]), interp
+
+
+@_jit
+def newton(
+    q0,
+    data,
+    a,
+    b,
+    kind,
+    targets,
+    beta,
+    offs,
+    npts,
+    order,
+    target_h,
+    target_scale,
+    deps,
+    ndeps,
+    width,
+    band,
+    tol,
+    max_iter,
+    max_link,
+    rounding_floor,
+):
+    """Shortest-arc Newton from ``q0``; returns ``(status, q, iterations, history)``.
+
+    As :func:`quatspline.solvers.newton`: the history holds the convergence
+    measure (max of the interpolation angles and the scale-free end residuals)
+    after each step, index 0 being ``q0``.
+    """
+    n = data.shape[0]
+    m = n + 2
+    q = q0.copy()
+    links = np.empty((m - 1, 3))
+    res = np.empty((n, 3))
+    f = np.empty(3 * m)
+    kv = 2 * band
+    ab = np.zeros((3 * band + 1, 3 * m))
+    piv = np.empty(3 * m, dtype=np.int64)
+    history = np.empty(max_iter + 1)
+    trial = np.empty_like(q)
+    t_links = np.empty_like(links)
+    t_res = np.empty_like(res)
+    t_f = np.empty_like(f)
+    dx = np.empty(3 * m)
+    meas, interp = _evaluate(
+        q,
+        data,
+        a,
+        b,
+        kind,
+        targets,
+        beta,
+        offs,
+        npts,
+        order,
+        target_h,
+        target_scale,
+        deps,
+        ndeps,
+        width,
+        links,
+        res,
+        f,
+        ab,
+        kv,
+        False,
+    )
+    history[0] = meas
+    for it in range(1, max_iter + 1):
+        if history[it - 1] <= tol:
+            return OK, q, it - 1, history[:it]
+        ab[:] = 0.0
+        _interpolation_rows(q, links, a, b, ab, kv)
+        _ends(
+            q,
+            links,
+            kind,
+            targets,
+            beta,
+            offs,
+            npts,
+            order,
+            target_h,
+            target_scale,
+            deps,
+            ndeps,
+            width,
+            f,
+            ab,
+            kv,
+            True,
+        )
+        for j in range(3 * m):
+            dx[j] = -f[j]
+        if not _gbsv(ab, band, band, dx, piv):
+            return SINGULAR, q, it - 1, history[:it]
+        for j in range(3 * m):
+            if not math.isfinite(dx[j]):
+                return SINGULAR, q, it - 1, history[:it]
+        norm0 = _norm(f)
+        step = 1.0
+        accepted = False
+        for _ in range(30):
+            for c in range(m):
+                e = _qexp(dx[3 * c], dx[3 * c + 1], dx[3 * c + 2], step)
+                p = _qmul(q[c, 0], q[c, 1], q[c, 2], q[c, 3], e[0], e[1], e[2], e[3])
+                trial[c, 0], trial[c, 1], trial[c, 2], trial[c, 3] = p
+            t_meas, t_interp = _evaluate(
+                trial,
+                data,
+                a,
+                b,
+                kind,
+                targets,
+                beta,
+                offs,
+                npts,
+                order,
+                target_h,
+                target_scale,
+                deps,
+                ndeps,
+                width,
+                t_links,
+                t_res,
+                t_f,
+                ab,
+                kv,
+                False,
+            )
+            if not _links_ok(t_links, max_link):
+                return LINK_NEAR_PI, q, it - 1, history[:it]
+            if _norm(t_f) < norm0:
+                accepted = True
+                break
+            step *= 0.5
+        if not accepted:
+            if interp <= tol and history[it - 1] <= rounding_floor * tol:
+                return OK, q, it - 1, history[:it]
+            return STAGNATED, q, it - 1, history[:it]
+        q, trial = trial, q
+        links, t_links = t_links, links
+        res, t_res = t_res, res
+        f, t_f = t_f, f
+        meas, interp = t_meas, t_interp
+        history[it] = meas
+    if history[max_iter] <= tol:
+        return OK, q, max_iter, history
+    return MAX_ITER, q, max_iter, history
+
+
+@_jit
+def _sweep(q, data, a, b):
+    """One Gauss-Seidel sweep of eq. (14), as :func:`quatspline._sweep.sweep`."""
+    px, py, pz, pw = q[0, 0], q[0, 1], q[0, 2], q[0, 3]
+    for i in range(data.shape[0]):
+        c = i + 1
+        d = _qmul(
+            -q[c, 0],
+            -q[c, 1],
+            -q[c, 2],
+            q[c, 3],
+            q[c + 1, 0],
+            q[c + 1, 1],
+            q[c + 1, 2],
+            q[c + 1, 3],
+        )
+        vx, vy, vz = _qlog(d[0], d[1], d[2], d[3])
+        e = _qexp(vx, vy, vz, -b[i])
+        mq = _qmul(-px, -py, -pz, pw, data[i, 0], data[i, 1], data[i, 2], data[i, 3])
+        x = _qmul(mq[0], mq[1], mq[2], mq[3], e[0], e[1], e[2], e[3])
+        vx, vy, vz = _qlog(x[0], x[1], x[2], x[3])
+        e = _qexp(vx, vy, vz, 1.0 / a[i])
+        new = _qmul(px, py, pz, pw, e[0], e[1], e[2], e[3])
+        q[c, 0], q[c, 1], q[c, 2], q[c, 3] = new
+        px, py, pz, pw = new
+
+
+@_jit
+def fixed_point(
+    q0,
+    data,
+    a,
+    b,
+    tol,
+    budget,
+    adaptive,
+    max_sweeps,
+    stall_window,
+    diverge_after,
+    rate_window,
+    max_link,
+):
+    # ``budget``: sweeps before the adaptive rule (or the hard limit if not
+    # ``adaptive``); ``max_sweeps``: the adaptive rule's limit.
+    """Eq. (14) sweeps with the rules of :func:`quatspline.solvers.fixed_point`.
+
+    Returns ``(status, q, sweeps, history, worst_link)``; ``history[0]`` is the
+    residual of ``q0``.
+    """
+    n = data.shape[0]
+    q = q0.copy()
+    links = np.empty((n + 1, 3))
+    res = np.empty((n, 3))
+    cap = max(budget, max_sweeps) + 2
+    history = np.empty(cap)
+    prefix_min = np.empty(cap)  # min(history[: k + 1])
+    history[0] = _state(q, data, a, b, links, res)
+    prefix_min[0] = history[0]
+    sweep = 0
+    while True:
+        if history[sweep] <= tol:
+            return OK, q, sweep, history[: sweep + 1], 0.0
+        if sweep >= budget:
+            rho = np.nan
+            if sweep > rate_window and history[sweep - rate_window] > 0.0:
+                rho = (history[sweep] / history[sweep - rate_window]) ** (1.0 / rate_window)
+            if not (adaptive and rho < 1.0 and budget < max_sweeps):
+                return MAX_ITER, q, sweep, history[: sweep + 1], 0.0
+            need = math.log(tol / history[sweep]) / math.log(rho)
+            budget = int(min(max_sweeps, sweep + math.ceil(1.5 * need) + 10))
+        sweep += 1
+        _sweep(q, data, a, b)
+        r = _state(q, data, a, b, links, res)
+        history[sweep] = r
+        prefix_min[sweep] = min(prefix_min[sweep - 1], r)
+        worst = 0.0
+        for c in range(n + 1):
+            worst = _max_nan(worst, links[c, 0] ** 2 + links[c, 1] ** 2 + links[c, 2] ** 2)
+        worst = math.sqrt(worst)
+        if not math.isfinite(worst) or worst > max_link:
+            return LINK_NEAR_PI, q, sweep, history[: sweep + 1], worst
+        if sweep > stall_window:
+            recent = history[sweep - stall_window + 1]
+            for k in range(sweep - stall_window + 2, sweep + 1):
+                recent = min(recent, history[k])
+            if recent >= prefix_min[sweep - stall_window]:
+                return STALLED, q, sweep, history[: sweep + 1], worst
+        grown = sweep >= diverge_after and r > history[0]
+        if not math.isfinite(r) or grown or (r > 1e3 * history[0] and r > 1e-3):
+            return DIVERGED, q, sweep, history[: sweep + 1], worst
