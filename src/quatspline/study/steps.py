@@ -163,15 +163,18 @@ def environment(out_json):
         ("rerun", "rerun-sdk"),
         ("quaternion", "numpy-quaternion"),
         ("exudyn", "exudyn"),
+        ("numba", "numba"),
         ("quatspline", "quatspline"),
     ):
         try:
             versions[name] = __import__(mod).__version__
         except ImportError:
             versions[name] = None
+    from quatspline import _compiled
     from quatspline.suspension import EXTENDED
 
     versions["suspension_extended_precision"] = bool(EXTENDED)
+    versions["compiled_solves"] = _compiled.enabled()  # numba (quatspline._compiled)
     Path(out_json).parent.mkdir(parents=True, exist_ok=True)
     Path(out_json).write_text(json.dumps(versions, indent=2, sort_keys=True) + "\n")
 
