@@ -4,6 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from rerun.chunk import RrdReader
+from test_time_panel import assert_time_panel_holds_cursor
 
 from quatspline.study.design_recording import TIMELINE, write_design_recording
 
@@ -96,14 +97,18 @@ def test_blueprint_shows_the_whole_travel(design_rrd):
     (store,) = reader.blueprints()
     ranges = []
     classes = []
+    panel = {}
     for chunk in reader.stream(store=store).to_chunks():
         row = {k.split(":")[-1]: v for k, v in chunk.to_record_batch().to_pylist()[0].items()}
         if "ranges" in row:
             ranges.append(row["ranges"])
         classes += row.get("class_identifier", [])
+        if str(chunk.entity_path) == "/time_panel":
+            panel.update(row)
     assert sorted(classes) == ["TextDocument", "TimeSeries", "TimeSeries"]
     want = [{"timeline": TIMELINE, "range": {"start": -80000, "end": 80000}}]
     assert ranges == [want, want]
+    assert_time_panel_holds_cursor(panel, -80000, 80000, want_start=0)
 
 
 def test_the_drawn_error_can_fail(design_rrd, tmp_path):

@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 from rerun.chunk import RrdReader
 from scipy.spatial.transform import Rotation
+from test_time_panel import assert_time_panel_holds_cursor
 
 from quatspline.study.recording import (
     TIMELINE,
@@ -191,7 +192,7 @@ def test_text_panel_explains_theta_e_end_conditions_geometry_and_n(fake_case):
         assert words in text, words
 
 
-def test_blueprint_shows_the_whole_travel_paused(fake_case):
+def test_blueprint_shows_the_whole_travel_held_at_mid_travel(fake_case):
     path, travel, *_ = fake_case
     bp = _blueprint(path)
     views = {v["class_identifier"][0]: v for k, v in bp.items() if "class_identifier" in v}
@@ -201,8 +202,7 @@ def test_blueprint_shows_the_whole_travel_paused(fake_case):
     ranges = bp[f"{series_view}/VisibleTimeRanges"]["ranges"]
     assert ranges == [{"timeline": TIMELINE, "range": {"start": lo, "end": hi}}]
     assert bp[f"{series_view}/TimeAxis"]["view_range"] == [{"start": lo, "end": hi}]
-    assert bp["/time_panel"]["timeline"] == [TIMELINE]
-    assert bp["/time_panel"]["play_state"] == [1]  # PlayState.Paused: not following to the end
+    assert_time_panel_holds_cursor(bp["/time_panel"], lo, hi, want_start=0)
 
 
 def test_error_series_and_look_up_points(fake_case):

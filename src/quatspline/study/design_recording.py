@@ -21,7 +21,8 @@ One design = one ``(strategy, boundary, tol_rad)``. On the integer timeline
   (strategy, boundary, tolerance, n, largest error);
 
 with a default blueprint showing both plots over the whole travel (absolute
-visible range) beside the text.
+visible range) beside the text, the time cursor held at travel 0 (see
+:mod:`quatspline.study.time_panel`).
 """
 
 from __future__ import annotations
@@ -32,6 +33,8 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from quatspline.study.time_panel import start_um, time_panel
 
 __all__ = ["TIMELINE", "write_design_recording"]
 
@@ -132,7 +135,7 @@ def _blueprint(lo_um, hi_um, n_designs, y_max):
             rrb.TextDocumentView(name="about this design", origin="/description"),
             column_shares=[3, 1],
         ),
-        rrb.TimePanel(timeline=TIMELINE, play_state="paused", state="collapsed"),
+        time_panel(TIMELINE, lo_um, hi_um),
         collapse_panels=True,
     )
 
@@ -146,7 +149,8 @@ def _description(title, geometries, rows, lo, hi):
     return f"""# {title}
 
 **Geometry** {", ".join(f"`{g}`" for g in geometries)}, travel {lo:g} to {hi:g} mm.
-Timeline `{TIMELINE}`: travel in micrometres.
+Timeline `{TIMELINE}`: travel in micrometres; the cursor opens held at travel
+{start_um(round(lo * 1000), round(hi * 1000)) / 1000:g} mm (pause with Space to move it).
 
 Each **design** is a look-up table chosen by a **strategy** for an end
 condition (**boundary**) and an error **tolerance** (rad). The upper plot is

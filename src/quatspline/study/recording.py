@@ -26,10 +26,10 @@ with a default blueprint: the 3D view, the time series over the whole travel
 view and the text. Quaternions are scalar-last, as rerun's
 ``Quaternion(xyzw=...)``.
 
-rerun 0.41 recordings cannot place the time cursor (its time-panel blueprint
-has no such field); the blueprint pauses playback so the viewer opens at the
-start of travel instead of following to its end. Move the cursor to mid-travel
-by clicking the time panel or the time series.
+The viewer opens with the time cursor held at the design position (travel 0,
+see :mod:`quatspline.study.time_panel`: rerun 0.41 has no cursor field, so the
+time panel plays a 1 um loop selection there); pause (Space) before clicking or
+dragging in the time panel or the time series to move along the travel.
 """
 
 from __future__ import annotations
@@ -41,6 +41,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation
+
+from quatspline.study.time_panel import start_um, time_panel
 
 __all__ = ["TIMELINE", "magnification", "read_orientations", "write_recording"]
 
@@ -164,7 +166,7 @@ def _blueprint(travel_um, eye, magnified_eye, factor, y_max):
             ),
             column_shares=[1, 1],
         ),
-        rrb.TimePanel(timeline=TIMELINE, play_state="paused", state="collapsed"),
+        time_panel(TIMELINE, travel_um[0], travel_um[-1]),
         collapse_panels=True,
     )
 
@@ -172,11 +174,14 @@ def _blueprint(travel_um, eye, magnified_eye, factor, y_max):
 def _description(title, geometry, n, method, boundaries, travel, factor, max_angle):
     ends = "\n".join(f"* **{b}**: {_END_CONDITIONS.get(b, b)}" for b in boundaries)
     n_text = f"n = {n} look-up points" if n is not None else "look-up points"
+    start = start_um(round(travel[0] * 1000.0), round(travel[-1] * 1000.0))
     return f"""# {title}
 
 **Geometry** `{geometry}`, {n_text}, travel {travel[0]:g} to {travel[-1]:g} mm,
-{travel.size} exact samples. Timeline `{TIMELINE}`: wheel travel in micrometres
-(click or drag in the time panel or the plot to move along the travel).
+{travel.size} exact samples. Timeline `{TIMELINE}`: wheel travel in micrometres.
+The viewer opens held at the design position, travel {start / 1000:g} mm (a 1 um
+loop selection plays there). To move along the travel, pause first (Space key or
+the pause button), then click or drag in the time panel or the plot.
 
 **theta_e** (plot, log10) = angle(R_exact, R_interp) / mean angle between
 successive look-up points; angle = 2 atan2(|v|, |w|) of the relative
