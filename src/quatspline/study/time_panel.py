@@ -7,13 +7,15 @@ while *playing* with ``loop_mode="selection"``, a time past the selection's end
 jumps back to the selection's start. So the panel plays a 1 um loop selection
 ``[start, start + 1]`` at the design position (travel 0, or the middle of the
 travel if 0 is outside it) at ``FPS`` steps (um) per second: the cursor sweeps
-from the start of travel to ``start`` in about a second or two and is then held
+from the start of travel to ``start`` in about 2 s and is then held
 there (every step overshoots the 1 um selection and jumps back to its start).
 
 This is a workaround, not a cursor setting: the viewer stays in "playing"
 (it redraws every frame), and to explore the travel one pauses first (Space or
 the pause button), then clicks or drags in the time panel or the plot; while
-playing, a click is pulled back to ``start``.
+playing, a click is pulled back to ``start``. Checked by screenshots of the
+web viewer (``tools/screenshot_rrd.py``); the native viewer shares the viewer's
+time control but could not be run on the software renderer here.
 """
 
 from __future__ import annotations
