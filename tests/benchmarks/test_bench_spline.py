@@ -20,7 +20,9 @@ same run; ``extra_info`` records ``kind``, ``method`` and ``n``:
   ``RotationSpline(t, 1)``;
 * ``fit``: construction from ``n`` data rotations -- Newton with each of the
   four end conditions and the paper's fixed-point iteration (n <= 1000)
-  against the ``RotationSpline`` constructor;
+  against the ``RotationSpline`` constructor. The solves are compiled when
+  numba is installed (``quatspline._compiled``, the ``fast`` extra); the
+  methods ending in ``[numpy]`` time the numpy path in the same run;
 * ``fit_random``: the same on random rotations (steps up to 180 degrees, the
   free-link path);
 * ``point_rotation``, ``point_rate``: one call with a single query time
@@ -37,7 +39,7 @@ import pytest
 from cases import smooth_path
 from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
-from quatspline import QuaternionBSpline
+from quatspline import QuaternionBSpline, _compiled
 
 N_DATA = 1000  # data rotations of the curve evaluated
 N_QUERY = [10**3, 10**4, 10**5, 10**6]
@@ -115,17 +117,20 @@ def test_angular_velocity(benchmark, rate, queries, method, n):
 
 
 BOUNDARIES = ["paper", "natural", "clamped", "not-a-knot"]
+NUMPY = " [numpy]"  # method suffix: the numpy path (QUATSPLINE_COMPILED=0)
 FIT_CASES = [
     *((f"QuaternionBSpline newton {b}", n) for n in N_FIT for b in BOUNDARIES),
     *((REFERENCE, n) for n in N_FIT),
     *(("QuaternionBSpline fixed-point", n) for n in N_FIT_FIXED_POINT),
+    *((f"QuaternionBSpline newton {b}{NUMPY}", n) for n in N_FIT for b in BOUNDARIES),
+    *((f"QuaternionBSpline fixed-point{NUMPY}", n) for n in N_FIT_FIXED_POINT),
 ]
 
 
 def _fitter(method, t, r):
     if method == REFERENCE:
         return lambda: RotationSpline(t, r)
-    parts = method.split()
+    parts = method.removesuffix(NUMPY).split()
     solver, boundary = parts[1], parts[2] if len(parts) > 2 else "paper"
     kw = {}
     if boundary == "clamped":
@@ -136,11 +141,15 @@ def _fitter(method, t, r):
 
 
 @pytest.mark.parametrize("method,n", FIT_CASES)
-def test_fit(benchmark, method, n):
+def test_fit(benchmark, monkeypatch, method, n):
+    if method.endswith(NUMPY):
+        monkeypatch.setenv(_compiled.ENV, "0")
+    elif method != REFERENCE and not _compiled.enabled():
+        pytest.skip("numba not installed: the compiled solves are not available")
     t, r = smooth_path(n)
     fit = _fitter(method, t, r)
     _label(benchmark, "fit", method, n)
-    if method.endswith("fixed-point") and n >= 1000:
+    if method.removesuffix(NUMPY).endswith("fixed-point") and n >= 1000:
         benchmark.pedantic(fit, rounds=3, iterations=1)
     else:
         fit()

@@ -31,15 +31,27 @@ GROUPS = {
     "point_rate": "query times per call",
 }
 COLUMNS = ["group", "method", "n", "median_s", "min_s", "rounds", "ratio_vs_scipy"]
-# One colour per method across the panels (style's colour cycle, in this order).
+# One colour per method (numpy-path twins share it) across the panels, in the
+# style's colour cycle order.
 _COLORS = [
     "QuaternionBSpline",
+    "QuaternionBSpline newton paper",
+    "QuaternionBSpline newton natural",
+    "QuaternionBSpline newton clamped",
+    "QuaternionBSpline newton not-a-knot",
     "QuaternionBSpline fixed-point",
     "Slerp",
     "SQUAD",
-    "QuaternionBSpline newton",
     "RotationSpline",
 ]
+NUMPY = " [numpy]"  # method suffix of the numpy path (tests/benchmarks)
+
+
+def _short(method: str) -> str:
+    """Legend label: ``newton natural`` for ``QuaternionBSpline newton natural``."""
+    if method.startswith("QuaternionBSpline "):
+        return method.removeprefix("QuaternionBSpline ")
+    return method
 
 
 def _labels(bench: dict) -> tuple[str, str, int]:
@@ -108,18 +120,25 @@ def figure_benchmarks(df: pd.DataFrame, stem):
     time; middle: fit per data point; both as the method's throughput over
     ``RotationSpline``'s in the same run (log axes; 1 = as fast as scipy).
     Right: fit time per data point (microseconds), flat for linear growth.
-    Saved with :func:`~quatspline.study.plotting.save_figure` (PNG, PDF and
-    the table as CSV).
+    In the fit panels a colour is a solver and end condition: solid with filled
+    markers the default (compiled when numba is installed), dotted with open
+    markers the numpy path (methods ending in ``[numpy]``). Saved with
+    :func:`~quatspline.study.plotting.save_figure` (PNG, PDF and the table as CSV).
     """
     data = df[COLUMNS].reset_index(drop=True)
     plain = FuncFormatter(lambda v, _: f"{v:g}")
     with style():
-        colors = dict(zip(_COLORS, plt.rcParams["axes.prop_cycle"].by_key()["color"], strict=False))
-        fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.6))
+        cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        colors = dict(zip(_COLORS, cycle * 2, strict=False))
+        colors[REFERENCE] = "0.15"  # scipy in near-black everywhere
+        fig, axes = plt.subplots(1, 3, figsize=(10.5, 4.5))
         ax_eval, ax_fit, ax_per = axes
+        fit_handles = {}
         for (group, method), g in data.groupby(["group", "method"], sort=False):
             g = g.sort_values("n")
-            color = colors.get(method)
+            base = method.removesuffix(NUMPY)
+            color = colors.get(base)
+            numpy_path = method.endswith(NUMPY)
             if group in ("evaluate", "angular_velocity") and method != REFERENCE:
                 what = "orientation" if group == "evaluate" else "angular velocity"
                 ls = "-" if group == "evaluate" else "--"
@@ -127,23 +146,38 @@ def figure_benchmarks(df: pd.DataFrame, stem):
                     g.n, g.ratio_vs_scipy, "o" + ls, color=color, label=f"{method}, {what}"
                 )
             elif group == "fit":
+                kw = {"color": color, "label": _short(method), "marker": "o", "ls": "-"}
+                if numpy_path:
+                    kw.update(ls=":", markerfacecolor="none")
                 if method != REFERENCE:
-                    ax_fit.plot(g.n, g.ratio_vs_scipy, "o-", color=color, label=method)
-                ax_per.plot(g.n, 1e6 * g.median_s / g.n, "o-", color=color, label=method)
+                    ax_fit.plot(g.n, g.ratio_vs_scipy, **kw)
+                (line,) = ax_per.plot(g.n, 1e6 * g.median_s / g.n, **kw)
+                fit_handles[method] = line
         for ax in axes:
             ax.set_xscale("log")
             ax.set_yscale("log")
         for ax in (ax_eval, ax_fit):
             ax.axhline(1.0, color="0.3", lw=0.8, ls=":")
             ax.set_ylabel(f"throughput / {REFERENCE}'s (same run)")
-            lo, hi = ax.get_ylim()
-            ax.set_ylim(lo / 4.0, hi * 1.3)  # room for the legend below the curves
-            ax.yaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
-            ax.legend(loc="lower right")
+        ax_eval.set_ylim(ax_eval.get_ylim()[0] / 4.0, ax_eval.get_ylim()[1] * 1.3)
+        ax_eval.legend(loc="lower right")
         for ax in axes:
+            ax.yaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
             ax.yaxis.set_major_formatter(plain)
             ax.yaxis.set_minor_formatter(NullFormatter())
-        ax_per.legend()
+        if fit_handles:
+            # One legend for both fit panels, below them: default methods, then numpy twins.
+            order = sorted(fit_handles, key=lambda m: (m.endswith(NUMPY), m != REFERENCE, m))
+            fig.legend(
+                [fit_handles[m] for m in order],
+                [_short(m) for m in order],
+                loc="lower center",
+                bbox_to_anchor=(0.67, 0.0),
+                ncol=3,
+                fontsize="small",
+                title="fit: solid = default (compiled with numba), dotted = numpy path",
+                title_fontsize="small",
+            )
         ax_eval.set_xlabel("query times per call")
         ax_eval.set_title("Evaluation")
         ax_fit.set_xlabel("data points")
@@ -151,5 +185,5 @@ def figure_benchmarks(df: pd.DataFrame, stem):
         ax_per.set_xlabel("data points")
         ax_per.set_ylabel("fit time per data point (µs)")
         ax_per.set_title("Fit cost per point (flat = linear)")
-        fig.tight_layout()
+        fig.tight_layout(rect=(0.0, 0.22 if fit_handles else 0.0, 1.0, 1.0))
         return save_figure(fig, stem, data)
