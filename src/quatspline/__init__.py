@@ -9,12 +9,13 @@ Conventions used throughout the package:
 * angles between rotations use ``2 * atan2(|v|, |w|)`` of the relative quaternion.
 """
 
-from quatspline.errors import ConvergenceError
+from quatspline.errors import ConvergenceError, CurveWarning
 from quatspline.metrics import angle_between, rotation_angle, successive_angles
 from quatspline.spline import QuaternionBSpline
 
 __all__ = [
     "ConvergenceError",
+    "CurveWarning",
     "QuaternionBSpline",
     "angle_between",
     "rotation_angle",

@@ -53,6 +53,12 @@ MAX_JUMP = 0.5  # rad: largest link change accepted between continuation steps
 _ARMIJO = 1e-4
 _MAX_HALVINGS = 20
 _CORRECTOR_STEPS = 15  # a corrector that needs more has left its branch: halve the step
+#: Last resort (:func:`multistart`): Newton from this many deterministic
+#: perturbations of the solution with other ends, each of this many steps; the
+#: search stops after this many curves and keeps the tamest.
+MULTISTART_TRIES, MULTISTART_STEPS, MULTISTART_KEEP = 40, 30, 2
+MULTISTART_SCALE = 0.3  # rad: perturbation of the end windows' controls and links
+MULTISTART_WINDOW = 5  # controls and links perturbed at each end
 _COMPLEX_STEP = 1e-30
 
 
@@ -66,6 +72,7 @@ class FreeLinkResult:
     history: list = field(default_factory=list)
     converged: bool = False
     reason: str = ""
+    multistart: bool = False  # found by :func:`multistart` (the last resort)
 
 
 def _rot_t(q):
@@ -397,9 +404,54 @@ def solve(data, a, b, ends, tol, max_iter, via=None):
             if ok:
                 return FreeLinkResult(q, w, len(history) - 1, history, True)
             why += f"; from {via[0].kind} ends: {reason}"
+            sub = []
+            found = multistart(data, a, b, ends(1.0), first, tol, max_iter, sub)
+            history.extend(sub)
+            if found is not None:
+                q, w = found
+                return FreeLinkResult(q, w, len(history) - 1, history, True, multistart=True)
+            why += f"; {MULTISTART_TRIES} Newton starts near the {via[0].kind} curve found none"
         else:
             why += f"; {via[0].kind} ends found no curve either"
     return FreeLinkResult(q, w, len(history) - 1, history, False, why)
+
+
+def multistart(data, a, b, ends, base: FreeLinkResult, tol, max_iter, history):
+    """Newton from perturbations of ``base`` near the ends; the tamest curve found, or None.
+
+    The last resort of :func:`solve` (end conditions with a ``via``, e.g.
+    not-a-knot from natural), where continuation in ``lambda`` and in the end
+    conditions both leave every tame branch (the homotopy from natural ends can
+    run off to links of hundreds of rad at a fold). The end conditions involve
+    only the first and last few controls and links, so those of ``base`` are
+    perturbed by normal noise of :data:`MULTISTART_SCALE` rad (a fixed seed:
+    the same data give the same curve) and Newton runs from each start (at
+    most :data:`MULTISTART_STEPS` and ``max_iter`` steps); of the
+    first :data:`MULTISTART_KEEP` curves that converge the one with the
+    smallest largest link is kept. Such curves may turn by more than a full
+    turn between neighbouring control points; :class:`quatspline.QuaternionBSpline`
+    warns when it returns one.
+    """
+    system = _System(data, a, b, *ends)
+    rng = np.random.default_rng(0)
+    k = min(MULTISTART_WINDOW, base.links.shape[0])
+    found = []
+    for _ in range(MULTISTART_TRIES):
+        q, w = base.controls.copy(), base.links.copy()
+        for part in (slice(0, k), slice(-k, None)):
+            q[part] = _quat.mul(q[part], _quat.exp(MULTISTART_SCALE * rng.normal(size=(k, 3))))
+            w[part] += MULTISTART_SCALE * rng.normal(size=(k, 3))
+        sub: list = []
+        qn, wn, ok, _ = _newton(system, data, q, w, tol, min(max_iter, MULTISTART_STEPS), sub)
+        if ok:
+            found.append((float(np.max(np.sum(wn * wn, axis=1))), qn, wn, sub))
+            if len(found) == MULTISTART_KEEP:
+                break
+    if not found:
+        return None
+    _, q, w, sub = min(found, key=lambda f: f[0])
+    history.extend(sub[1:])
+    return q, w
 
 
 def _continuation(data, a, b, ends, tol, max_iter, history):

@@ -1,8 +1,8 @@
-"""Exceptions raised by quatspline."""
+"""Exceptions and warnings of quatspline."""
 
 from __future__ import annotations
 
-__all__ = ["ConvergenceError"]
+__all__ = ["ConvergenceError", "CurveWarning"]
 
 
 class ConvergenceError(RuntimeError):
@@ -25,3 +25,14 @@ class ConvergenceError(RuntimeError):
         self.iterations = iterations
         self.residual = residual
         self.history = list(history) if history is not None else []
+
+
+class CurveWarning(UserWarning):
+    """A curve was returned that interpolates but is not what one would draw.
+
+    Issued when the only interpolating curve found with the requested end
+    conditions turns by more than a full turn between neighbouring control
+    points (found by the last-resort multistart of the free-link solver): it
+    passes through the data and meets the end conditions, verified, but spins
+    between them. The message names the largest link and what to try.
+    """

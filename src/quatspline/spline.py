@@ -13,6 +13,7 @@ from __future__ import annotations
 import bisect
 import functools
 import math
+import warnings
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
@@ -37,7 +38,7 @@ from quatspline.basis import (
     interpolation_weights,
 )
 from quatspline.boundary import BOUNDARIES, EndCondition
-from quatspline.errors import ConvergenceError
+from quatspline.errors import ConvergenceError, CurveWarning
 from quatspline.solvers import SolveResult, fixed_point, newton
 
 __all__ = ["QuaternionBSpline", "SOLVERS", "BOUNDARIES"]
@@ -104,6 +105,17 @@ def _solve_newton(data, a, b, start, end, tol, max_iter, guess=None):
             iterations=iterations,
             residual=history[-1] if history else None,
             history=history,
+        )
+    if fl.multistart:
+        worst = float(np.sqrt(np.max(np.sum(fl.links**2, axis=1))))
+        warnings.warn(
+            f"the only {start.kind!r} curve found through these data (by Newton from "
+            f"perturbed starts, after continuation failed) turns by up to {worst:.3g} rad "
+            f"({worst / (2 * np.pi):.1f} turns) between neighbouring control points; it "
+            "interpolates and meets the end conditions, but spins between the data. Consider "
+            "boundary='natural' or more data points between large rotation steps",
+            CurveWarning,
+            stacklevel=3,
         )
     return SolveResult(fl.controls, iterations, history), fl.links
 
