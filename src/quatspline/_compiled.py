@@ -49,7 +49,7 @@ def enabled() -> bool:
 
 
 def newton_arguments(start, end):
-    """End-condition arguments of :func:`quatspline._numba_kernels.newton` (fixed dtypes)."""
+    """The ``ends`` tuple of :func:`quatspline._numba_kernels.newton` (fixed dtypes)."""
     kind = _KINDS[start.kind]
     targets = np.zeros((2, 4))
     beta = np.zeros((2, 2, 4, 3))

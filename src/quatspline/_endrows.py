@@ -28,26 +28,13 @@ import math
 import numpy as np
 
 from quatspline import _kernel, _quat
+from quatspline._floatquat import SMALL as _SMALL
+from quatspline._floatquat import conj, log, mul
 from quatspline.boundary import EndCondition
 
 __all__ = ["EndRows"]
 
 _COMPLEX_STEP = 1e-30
-_SMALL = 1e-6  # series threshold of quatspline._quat
-
-
-def _log_float(x, y, z, w):
-    """Shortest-arc log of one quaternion on Python floats (as :func:`quatspline._quat.log`)."""
-    if w < 0.0:
-        x, y, z, w = -x, -y, -z, -w
-    s2 = x * x + y * y + z * z
-    if s2 < _SMALL * (w * w):
-        y2 = s2 / (w * w)
-        f = (2.0 / w) * (1.0 - y2 / 3.0 + y2 * y2 / 5.0 - y2 * y2 * y2 / 7.0)
-    else:
-        s = math.sqrt(s2)
-        f = 2.0 * math.atan2(s, w) / s
-    return x * f, y * f, z * f
 
 
 def _jr_inv_float(v):
@@ -66,18 +53,6 @@ def _jr_inv_float(v):
         [0.5 * z + c * x * y, d + c * y * y, -0.5 * x + c * y * z],
         [-0.5 * y + c * x * z, 0.5 * x + c * y * z, d + c * z * z],
     ]
-
-
-def _conj_mul(p, q):
-    """``p^-1 q`` of unit quaternions given as sequences (scalar-last)."""
-    px, py, pz, pw = p
-    qx, qy, qz, qw = q
-    return (
-        pw * qx - px * qw - py * qz + pz * qy,
-        pw * qy + px * qz - py * qw - pz * qx,
-        pw * qz - px * qy + py * qx - pz * qw,
-        pw * qw + px * qx + py * qy + pz * qz,
-    )
 
 
 class EndRows:
@@ -147,7 +122,7 @@ class EndRows:
         if self.kind == "paper":
             out = []
             for pos, (tx, ty, tz, tw) in zip((0, -1), self._targets, strict=True):
-                r = _log_float(*_conj_mul((tx, ty, tz, tw), q[pos].tolist()))
+                r = log(mul(conj((tx, ty, tz, tw)), q[pos].tolist()))
                 out.append((np.array(r), np.array(_jr_inv_float(r))[:, None, :]))
             (rs, js), (re, je) = out
             return rs, re, js, je, None, None
@@ -155,8 +130,7 @@ class EndRows:
         # The windows' links and their J_r^-1 on Python floats (3 or 4 links per end).
         rows = q[:w].tolist(), q[-w:].tolist()
         link_list = [
-            [_log_float(*_conj_mul(p, r)) for p, r in zip(win[:-1], win[1:], strict=True)]
-            for win in rows
+            [log(mul(conj(p), r)) for p, r in zip(win[:-1], win[1:], strict=True)] for win in rows
         ]
         real_links = np.array(link_list)
         jinv = np.array([[_jr_inv_float(v) for v in side] for side in link_list])

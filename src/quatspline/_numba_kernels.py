@@ -40,54 +40,38 @@ import math
 import numpy as np
 from numba import njit
 
+from quatspline import _floatquat, boundary
+
 OK, LINK_NEAR_PI, SINGULAR, STAGNATED, MAX_ITER = 0, 1, 2, 3, 4
 # Fixed-point failures (besides LINK_NEAR_PI and MAX_ITER, the budget).
 STALLED, DIVERGED = 5, 6
 
-_SMALL = 1e-6  # series thresholds of quatspline._quat / _fastfit / _so3poly
+_SMALL = _floatquat.SMALL  # series thresholds (as quatspline._quat, _fastfit, _so3poly)
 _H = 1e-30  # complex step
 KIND_PAPER, KIND_NATURAL, KIND_CLAMPED, KIND_NOT_A_KNOT = 0, 1, 2, 3
 
 _jit = njit(cache=True, nogil=True, error_model="numpy")
 
 
-@_jit
-def _qmul(ax, ay, az, aw, bx, by, bz, bw):
-    return (
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-        aw * bw - ax * bx - ay * by - az * bz,
-    )
+# One quaternion at a time (scalar-last tuples): the Python-float functions of
+# quatspline._floatquat, compiled.
+_mul = _jit(_floatquat.mul)
+_conj = _jit(_floatquat.conj)
+_log = _jit(_floatquat.log)
+_exp = _jit(_floatquat.exp)
+_chain_scale = _jit(boundary.chain_scale)
 
 
 @_jit
-def _qlog(x, y, z, w):
-    """Shortest-arc rotation vector of a unit quaternion (``q`` and ``-q`` alike)."""
-    if w < 0.0:
-        x, y, z, w = -x, -y, -z, -w
-    s2 = x * x + y * y + z * z
-    if s2 < _SMALL * (w * w):
-        y2 = s2 / (w * w)
-        f = (2.0 / w) * (1.0 - y2 / 3.0 + y2 * y2 / 5.0 - y2 * y2 * y2 / 7.0)
-    else:
-        s = math.sqrt(s2)
-        f = 2.0 * math.atan2(s, w) / s
-    return x * f, y * f, z * f
+def _quat(a, i):
+    """Row ``i`` of a (m, 4) array as a quaternion tuple."""
+    return (a[i, 0], a[i, 1], a[i, 2], a[i, 3])
 
 
 @_jit
-def _qexp(vx, vy, vz, s):
-    """Unit quaternion of ``s v`` (half-angle series below ``(s theta)^2 = 1e-6``)."""
-    x2 = s * s * (vx * vx + vy * vy + vz * vz)
-    if x2 < _SMALL:
-        c = 1.0 - x2 / 8.0 + x2 * x2 / 384.0
-        k = (0.5 - x2 / 48.0 + x2 * x2 / 3840.0) * s
-    else:
-        x = math.sqrt(x2)
-        c = math.cos(0.5 * x)
-        k = math.sin(0.5 * x) / x * s
-    return vx * k, vy * k, vz * k, c
+def _vec(a, i):
+    """Row ``i`` of a (m, 3) array as a vector tuple."""
+    return (a[i, 0], a[i, 1], a[i, 2])
 
 
 @_jit
@@ -105,25 +89,13 @@ def _state(q, data, a, b, links, res):
     """Links (n + 1, 3) and interpolation residuals ``r_i`` (n, 3) at controls ``q``."""
     m = q.shape[0]
     for c in range(m - 1):
-        d = _qmul(
-            -q[c, 0],
-            -q[c, 1],
-            -q[c, 2],
-            q[c, 3],
-            q[c + 1, 0],
-            q[c + 1, 1],
-            q[c + 1, 2],
-            q[c + 1, 3],
-        )
-        links[c, 0], links[c, 1], links[c, 2] = _qlog(d[0], d[1], d[2], d[3])
+        d = _mul(_conj(_quat(q, c)), _quat(q, c + 1))
+        links[c, 0], links[c, 1], links[c, 2] = _log(d)
     worst = 0.0
     for i in range(data.shape[0]):
-        ea = _qexp(links[i, 0], links[i, 1], links[i, 2], a[i])
-        eb = _qexp(links[i + 1, 0], links[i + 1, 1], links[i + 1, 2], b[i])
-        p = _qmul(q[i, 0], q[i, 1], q[i, 2], q[i, 3], ea[0], ea[1], ea[2], ea[3])
-        p = _qmul(p[0], p[1], p[2], p[3], eb[0], eb[1], eb[2], eb[3])
-        r = _qmul(-data[i, 0], -data[i, 1], -data[i, 2], data[i, 3], p[0], p[1], p[2], p[3])
-        res[i, 0], res[i, 1], res[i, 2] = _qlog(r[0], r[1], r[2], r[3])
+        p = _mul(_quat(q, i), _exp(_vec(links, i), a[i]))
+        p = _mul(p, _exp(_vec(links, i + 1), b[i]))
+        res[i, 0], res[i, 1], res[i, 2] = _log(_mul(_conj(_quat(data, i)), p))
         worst = _max_nan(worst, res[i, 0] ** 2 + res[i, 1] ** 2 + res[i, 2] ** 2)
     return math.sqrt(worst)
 
@@ -237,8 +209,25 @@ def _interpolation_rows(q, links, a, b, ab, kv):
 
 
 @_jit
-def _cross(ax, ay, az, bx, by, bz):
-    return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+def _add(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+@_jit
+def _scale(s, a):
+    return (s * a[0], s * a[1], s * a[2])
+
+
+@_jit
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+@_jit
+def _rotate_inv(u, c, v):
+    """``R(e)^T v`` for ``e = (-u, c)``: ``v + 2 c t + 2 u x t`` with ``t = u x v``."""
+    t = _cross(u, v)
+    return _add(v, _scale(2.0, _add(_scale(c, t), _cross(u, t))))
 
 
 @_jit
@@ -246,62 +235,43 @@ def _rate(lk, off, beta, order):
     """Body-frame ``omega^(order - 1)`` (complex 3-tuple) on the links ``lk[off:off + 3]``.
 
     ``beta`` (4, 3): cumulative basis values and t-derivatives (units of the end
-    spacing); the recurrence of :func:`quatspline._kernel.evaluate`.
+    spacing); the recurrence of :func:`quatspline._kernel.evaluate`:
+    ``w <- y0 + d``, ``w1 <- y1 + y0 x d + d1``,
+    ``w2 <- y2 + 2 y1 x d - (d x y0) x d + y0 x d1 + d2`` with ``y_k = A^T w_k``.
     """
-    zero = 0j
-    wx = wy = wz = zero
-    w1x = w1y = w1z = zero
-    w2x = w2y = w2z = zero
+    w = w1 = w2 = (0j, 0j, 0j)
     for m in range(3):
-        ox, oy, oz = lk[off + m, 0], lk[off + m, 1], lk[off + m, 2]
-        dx, dy, dz = beta[1, m] * ox, beta[1, m] * oy, beta[1, m] * oz
-        d1x, d1y, d1z = beta[2, m] * ox, beta[2, m] * oy, beta[2, m] * oz
-        d2x, d2y, d2z = beta[3, m] * ox, beta[3, m] * oy, beta[3, m] * oz
-        if m == 0:
-            wx, wy, wz = dx, dy, dz
-            w1x, w1y, w1z = d1x, d1y, d1z
-            w2x, w2y, w2z = d2x, d2y, d2z
+        om = (lk[off + m, 0], lk[off + m, 1], lk[off + m, 2])
+        d, d1, d2 = _scale(beta[1, m], om), _scale(beta[2, m], om), _scale(beta[3, m], om)
+        if m == 0:  # omega and its derivatives are zero before the first factor
+            w, w1, w2 = d, d1, d2
             continue
-        # e = exp(beta_0 Omega) (complex half-angle terms, branch on the real part)
-        x2 = beta[0, m] * beta[0, m] * (ox * ox + oy * oy + oz * oz)
+        # A = exp(beta_0 Omega): complex half-angle terms, branch on the real part.
+        x2 = beta[0, m] * beta[0, m] * (om[0] * om[0] + om[1] * om[1] + om[2] * om[2])
         if x2.real < _SMALL:
-            ec = 1.0 - x2 / 8.0 + x2 * x2 / 384.0
-            ek = (0.5 - x2 / 48.0 + x2 * x2 / 3840.0) * beta[0, m]
+            c = 1.0 - x2 / 8.0 + x2 * x2 / 384.0
+            k = (0.5 - x2 / 48.0 + x2 * x2 / 3840.0) * beta[0, m]
         else:
             x = np.sqrt(x2)
-            ec = np.cos(0.5 * x)
-            ek = np.sin(0.5 * x) / x * beta[0, m]
-        ux, uy, uz = -ek * ox, -ek * oy, -ek * oz  # R(e)^T v = v + w t + u x t, t = 2 u x v
-        tx, ty, tz = _cross(ux, uy, uz, wx, wy, wz)
-        cx, cy, cz = _cross(ux, uy, uz, 2.0 * tx, 2.0 * ty, 2.0 * tz)
-        y0x, y0y, y0z = wx + 2.0 * ec * tx + cx, wy + 2.0 * ec * ty + cy, wz + 2.0 * ec * tz + cz
+            c = np.cos(0.5 * x)
+            k = np.sin(0.5 * x) / x * beta[0, m]
+        u = _scale(-k, om)
+        y0 = _rotate_inv(u, c, w)
         if order >= 2:
-            tx, ty, tz = _cross(ux, uy, uz, w1x, w1y, w1z)
-            cx, cy, cz = _cross(ux, uy, uz, 2.0 * tx, 2.0 * ty, 2.0 * tz)
-            y1x = w1x + 2.0 * ec * tx + cx
-            y1y = w1y + 2.0 * ec * ty + cy
-            y1z = w1z + 2.0 * ec * tz + cz
+            y1 = _rotate_inv(u, c, w1)
             if order >= 3:
-                tx, ty, tz = _cross(ux, uy, uz, w2x, w2y, w2z)
-                cx, cy, cz = _cross(ux, uy, uz, 2.0 * tx, 2.0 * ty, 2.0 * tz)
-                y2x = w2x + 2.0 * ec * tx + cx
-                y2y = w2y + 2.0 * ec * ty + cy
-                y2z = w2z + 2.0 * ec * tz + cz
-                ax_, ay_, az_ = _cross(y1x, y1y, y1z, dx, dy, dz)
-                bx_, by_, bz_ = _cross(dx, dy, dz, y0x, y0y, y0z)
-                bx_, by_, bz_ = _cross(bx_, by_, bz_, dx, dy, dz)
-                cx_, cy_, cz_ = _cross(y0x, y0y, y0z, d1x, d1y, d1z)
-                w2x = y2x + 2.0 * ax_ - bx_ + cx_ + d2x
-                w2y = y2y + 2.0 * ay_ - by_ + cy_ + d2y
-                w2z = y2z + 2.0 * az_ - bz_ + cz_ + d2z
-            ax_, ay_, az_ = _cross(y0x, y0y, y0z, dx, dy, dz)
-            w1x, w1y, w1z = y1x + ax_ + d1x, y1y + ay_ + d1y, y1z + az_ + d1z
-        wx, wy, wz = y0x + dx, y0y + dy, y0z + dz
+                y2 = _rotate_inv(u, c, w2)
+                w2 = _add(
+                    _add(y2, _scale(2.0, _cross(y1, d))),
+                    _add(_scale(-1.0, _cross(_cross(d, y0), d)), _add(_cross(y0, d1), d2)),
+                )
+            w1 = _add(_add(y1, _cross(y0, d)), d1)
+        w = _add(y0, d)
     if order == 1:
-        return wx, wy, wz
+        return w
     if order == 2:
-        return w1x, w1y, w1z
-    return w2x, w2y, w2z
+        return w1
+    return w2
 
 
 @_jit
@@ -329,12 +299,7 @@ def _end_scale(window, beta, offs, npts, order, target_scale):
                 o = offs[p] + mm
                 th = math.sqrt(window[o, 0] ** 2 + window[o, 1] ** 2 + window[o, 2] ** 2)
                 s[k] += abs(beta[p, k + 1, mm]) * th
-        scale = s[0]
-        if order >= 2:
-            scale = s[1] + s[0] ** 2
-        if order >= 3:
-            scale = s[2] + 3.0 * s[0] * (s[1] + s[0] ** 2) + s[0] ** 3
-        total += scale
+        total += _chain_scale(s, order)
     return total
 
 
@@ -378,77 +343,42 @@ def _derivative_end(
 
 
 @_jit
-def _ends(
-    q,
-    links,
-    kind,
-    targets,
-    beta,
-    offs,
-    npts,
-    order,
-    target_h,
-    target_scale,
-    deps,
-    ndeps,
-    width,
-    f,
-    ab,
-    kv,
-    want_jac,
-):
-    """End residuals into ``f[:3]``, ``f[-3:]``; their rows into ``ab``; the end measures."""
+def _ends(q, links, ends, f, ab, kv, want_jac):
+    """End residuals into ``f[:3]``, ``f[-3:]``; their rows into ``ab``; the end measures.
+
+    ``ends``: the tuple of :func:`quatspline._compiled.newton_arguments`.
+    """
+    kind, targets, beta, offs, npts, order, target_h, target_scale, deps, ndeps, width = ends
     m = q.shape[0]
     meas = np.empty(2)
     blk = np.empty((3, 3))
-    if kind == KIND_PAPER:
-        for side in range(2):
-            pos = 0 if side == 0 else m - 1
-            t = targets[side]
-            d = _qmul(-t[0], -t[1], -t[2], t[3], q[pos, 0], q[pos, 1], q[pos, 2], q[pos, 3])
-            r = np.empty(3)
-            r[0], r[1], r[2] = _qlog(d[0], d[1], d[2], d[3])
-            base = 0 if side == 0 else f.size - 3
-            for k in range(3):
-                f[base + k] = r[k]
+    r = np.empty(3)
+    jac = np.empty((3, max(ndeps, 1), 3))
+    for side in range(2):
+        base = 0 if side == 0 else f.size - 3
+        row = 0 if side == 0 else m - 1
+        if kind == KIND_PAPER:
+            r[0], r[1], r[2] = _log(_mul(_conj(_quat(targets, side)), _quat(q, row)))
             meas[side] = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2)
             if want_jac:
                 _jr_inv(r, blk)
-                _put(ab, kv, pos, pos, blk)
-        return meas
-    jac = np.empty((3, ndeps, 3))
-    for side in range(2):
-        lo = 0 if side == 0 else m - width
-        hi = lo + width - 1
-        r = _derivative_end(
-            links,
-            lo,
-            hi,
-            side,
-            kind,
-            beta[side],
-            offs[side],
-            npts,
-            order,
-            target_h[side],
-            deps[side],
-            ndeps,
-            jac,
-            want_jac,
-        )
-        base = 0 if side == 0 else f.size - 3
-        for k in range(3):
-            f[base + k] = r[k]
-        scale = _end_scale(links[lo:hi], beta[side], offs[side], npts, order, target_scale[side])
-        meas[side] = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2) / max(1.0, scale)
-        if want_jac:
-            row = 0 if side == 0 else m - 1
-            for ai in range(ndeps):
-                col = lo + deps[side, ai]
-                for k in range(3):
-                    for c in range(3):
-                        rr, cc = 3 * row + k, 3 * col + c
-                        ab[kv + rr - cc, cc] = jac[k, ai, c]
+                _put(ab, kv, row, row, blk)
+        else:
+            lo = 0 if side == 0 else m - width
+            hi = lo + width - 1
+            r[:] = _derivative_end(
+                links, lo, hi, side, kind, beta[side], offs[side], npts, order,
+                target_h[side], deps[side], ndeps, jac, want_jac,
+            )  # fmt: skip
+            scale = _end_scale(
+                links[lo:hi], beta[side], offs[side], npts, order, target_scale[side]
+            )
+            meas[side] = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2) / max(1.0, scale)
+            if want_jac:
+                for ai in range(ndeps):
+                    blk[:] = jac[:, ai, :]
+                    _put(ab, kv, row, lo + deps[side, ai], blk)
+        f[base : base + 3] = r
     return meas
 
 
@@ -509,80 +439,21 @@ def _norm(f):
 
 
 @_jit
-def _evaluate(
-    q,
-    data,
-    a,
-    b,
-    kind,
-    targets,
-    beta,
-    offs,
-    npts,
-    order,
-    target_h,
-    target_scale,
-    deps,
-    ndeps,
-    width,
-    links,
-    res,
-    f,
-    ab,
-    kv,
-    want_jac,
-):
+def _evaluate(q, data, a, b, ends, links, res, f, ab, kv, want_jac):
     """Residual vector ``f`` at ``q`` (and the Jacobian into ``ab``); returns (measure, interp)."""
     interp = _state(q, data, a, b, links, res)
     for i in range(res.shape[0]):
         for k in range(3):
             f[3 + 3 * i + k] = res[i, k]
-    meas = _ends(
-        q,
-        links,
-        kind,
-        targets,
-        beta,
-        offs,
-        npts,
-        order,
-        target_h,
-        target_scale,
-        deps,
-        ndeps,
-        width,
-        f,
-        ab,
-        kv,
-        want_jac,
-    )
+    meas = _ends(q, links, ends, f, ab, kv, want_jac)
     return _max_nan(_max_nan(interp, meas[0]), meas[1]), interp
 
 
 @_jit
-def newton(
-    q0,
-    data,
-    a,
-    b,
-    kind,
-    targets,
-    beta,
-    offs,
-    npts,
-    order,
-    target_h,
-    target_scale,
-    deps,
-    ndeps,
-    width,
-    band,
-    tol,
-    max_iter,
-    max_link,
-    rounding_floor,
-):
+def newton(q0, data, a, b, ends, band, tol, max_iter, max_link, rounding_floor):
     """Shortest-arc Newton from ``q0``; returns ``(status, q, iterations, history)``.
+
+    ``ends``: the end conditions (:func:`quatspline._compiled.newton_arguments`).
 
     As :func:`quatspline.solvers.newton`: the history holds the convergence
     measure (max of the interpolation angles and the scale-free end residuals)
@@ -603,54 +474,14 @@ def newton(
     t_res = np.empty_like(res)
     t_f = np.empty_like(f)
     dx = np.empty(3 * m)
-    meas, interp = _evaluate(
-        q,
-        data,
-        a,
-        b,
-        kind,
-        targets,
-        beta,
-        offs,
-        npts,
-        order,
-        target_h,
-        target_scale,
-        deps,
-        ndeps,
-        width,
-        links,
-        res,
-        f,
-        ab,
-        kv,
-        False,
-    )
+    meas, interp = _evaluate(q, data, a, b, ends, links, res, f, ab, kv, False)
     history[0] = meas
     for it in range(1, max_iter + 1):
         if history[it - 1] <= tol:
             return OK, q, it - 1, history[:it]
         ab[:] = 0.0
         _interpolation_rows(q, links, a, b, ab, kv)
-        _ends(
-            q,
-            links,
-            kind,
-            targets,
-            beta,
-            offs,
-            npts,
-            order,
-            target_h,
-            target_scale,
-            deps,
-            ndeps,
-            width,
-            f,
-            ab,
-            kv,
-            True,
-        )
+        _ends(q, links, ends, f, ab, kv, True)
         for j in range(3 * m):
             dx[j] = -f[j]
         if not _gbsv(ab, band, band, dx, piv):
@@ -663,31 +494,10 @@ def newton(
         accepted = False
         for _ in range(30):
             for c in range(m):
-                e = _qexp(dx[3 * c], dx[3 * c + 1], dx[3 * c + 2], step)
-                p = _qmul(q[c, 0], q[c, 1], q[c, 2], q[c, 3], e[0], e[1], e[2], e[3])
-                trial[c, 0], trial[c, 1], trial[c, 2], trial[c, 3] = p
+                e = _exp((dx[3 * c], dx[3 * c + 1], dx[3 * c + 2]), step)
+                trial[c, 0], trial[c, 1], trial[c, 2], trial[c, 3] = _mul(_quat(q, c), e)
             t_meas, t_interp = _evaluate(
-                trial,
-                data,
-                a,
-                b,
-                kind,
-                targets,
-                beta,
-                offs,
-                npts,
-                order,
-                target_h,
-                target_scale,
-                deps,
-                ndeps,
-                width,
-                t_links,
-                t_res,
-                t_f,
-                ab,
-                kv,
-                False,
+                trial, data, a, b, ends, t_links, t_res, t_f, ab, kv, False
             )
             if not _links_ok(t_links, max_link):
                 return LINK_NEAR_PI, q, it - 1, history[:it]
@@ -713,28 +523,13 @@ def newton(
 @_jit
 def _sweep(q, data, a, b):
     """One Gauss-Seidel sweep of eq. (14), as :func:`quatspline._sweep.sweep`."""
-    px, py, pz, pw = q[0, 0], q[0, 1], q[0, 2], q[0, 3]
+    prev = _quat(q, 0)  # q_{i-1}, the updated one
     for i in range(data.shape[0]):
         c = i + 1
-        d = _qmul(
-            -q[c, 0],
-            -q[c, 1],
-            -q[c, 2],
-            q[c, 3],
-            q[c + 1, 0],
-            q[c + 1, 1],
-            q[c + 1, 2],
-            q[c + 1, 3],
-        )
-        vx, vy, vz = _qlog(d[0], d[1], d[2], d[3])
-        e = _qexp(vx, vy, vz, -b[i])
-        mq = _qmul(-px, -py, -pz, pw, data[i, 0], data[i, 1], data[i, 2], data[i, 3])
-        x = _qmul(mq[0], mq[1], mq[2], mq[3], e[0], e[1], e[2], e[3])
-        vx, vy, vz = _qlog(x[0], x[1], x[2], x[3])
-        e = _qexp(vx, vy, vz, 1.0 / a[i])
-        new = _qmul(px, py, pz, pw, e[0], e[1], e[2], e[3])
-        q[c, 0], q[c, 1], q[c, 2], q[c, 3] = new
-        px, py, pz, pw = new
+        e = _exp(_log(_mul(_conj(_quat(q, c)), _quat(q, c + 1))), -b[i])
+        x = _mul(_mul(_conj(prev), _quat(data, i)), e)
+        prev = _mul(prev, _exp(_log(x), 1.0 / a[i]))
+        q[c, 0], q[c, 1], q[c, 2], q[c, 3] = prev
 
 
 @_jit

@@ -3,65 +3,28 @@
 The sweep is sequential by nature (``q_i`` uses the updated ``q_{i-1}``), so
 it runs as a plain loop over control points; scalar ``math`` on tuples is
 about ten times faster here than numpy calls on length-4 arrays. Quaternions
-are scalar-last tuples ``(x, y, z, w)``; ``log``/``exp`` follow
-:mod:`quatspline._quat` (shortest arc, series below 1e-6 rad^2).
+are scalar-last tuples ``(x, y, z, w)``; the functions of
+:mod:`quatspline._floatquat`, written out in the loop.
 """
 
 from __future__ import annotations
 
 import math
 
-_SMALL = 1e-6
-
-
-def _mul(p, q):
-    px, py, pz, pw = p
-    qx, qy, qz, qw = q
-    return (
-        pw * qx + px * qw + py * qz - pz * qy,
-        pw * qy - px * qz + py * qw + pz * qx,
-        pw * qz + px * qy - py * qx + pz * qw,
-        pw * qw - px * qx - py * qy - pz * qz,
-    )
-
-
-def _conj(q):
-    return (-q[0], -q[1], -q[2], q[3])
-
-
-def _log(q):
-    x, y, z, w = q
-    if w < 0.0:
-        x, y, z, w = -x, -y, -z, -w
-    s2 = x * x + y * y + z * z
-    if s2 < _SMALL * w * w:
-        y2 = s2 / (w * w)
-        f = (2.0 / w) * (1.0 - y2 / 3.0 + y2 * y2 / 5.0 - y2 * y2 * y2 / 7.0)
-    else:
-        s = math.sqrt(s2)
-        f = 2.0 * math.atan2(s, w) / s
-    return (x * f, y * f, z * f)
-
-
-def _exp(v, scale):
-    t2 = scale * scale * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-    if t2 < _SMALL:
-        c = 1.0 - t2 / 8.0 + t2 * t2 / 384.0
-        k = (0.5 - t2 / 48.0 + t2 * t2 / 3840.0) * scale
-    else:
-        t = math.sqrt(t2)
-        c = math.cos(0.5 * t)
-        k = math.sin(0.5 * t) / t * scale
-    return (v[0] * k, v[1] * k, v[2] * k, c)
+from quatspline._floatquat import SMALL as _SMALL
+from quatspline._floatquat import conj as _conj
+from quatspline._floatquat import exp as _exp
+from quatspline._floatquat import log as _log
+from quatspline._floatquat import mul as _mul
 
 
 def sweep(q, data, a, b):
     """Update ``q`` (list of n + 2 tuples, ``q[c]`` = ``q_{c-1}``) in place, i = 0..n-1.
 
     ``q_i* = q_{i-1} (q_{i-1}^-1 Q_i (q_i^-1 q_{i+1})^{-b_i})^{1/a_i}``. The
-    quaternion products, logs and exps of :func:`_mul`, :func:`_log` and
-    :func:`_exp` are written out in the loop (the same operations in the same
-    order: the same result, without the function calls).
+    quaternion products, logs and exps of :mod:`quatspline._floatquat` are
+    written out in the loop (the same operations in the same order: the same
+    result, without the function calls).
     """
     sqrt, atan2, cos, sin = math.sqrt, math.atan2, math.cos, math.sin
     px, py, pz, pw = q[0]  # q_{i-1}, the updated one

@@ -60,6 +60,20 @@ def _basis_derivatives_at(coeffs, u, h):
     return out
 
 
+def chain_scale(s, order):
+    """Rounding scale of a rate of ``order`` (1..3) from ``s[k - 1] = sum_m |beta^(k)_m| |w_m|``.
+
+    ``S_1``, ``S_2 + S_1^2``, ``S_3 + 3 S_1 (S_2 + S_1^2) + S_1^3``: the size of the
+    terms the rate recurrence sums (:meth:`EndCondition.scale_links`).
+    """
+    scale = s[0]
+    if order >= 2:
+        scale = s[1] + s[0] ** 2
+    if order >= 3:
+        scale = s[2] + 3.0 * s[0] * (s[1] + s[0] ** 2) + s[0] ** 3
+    return scale
+
+
 @dataclass(frozen=True)
 class EndCondition:
     """One end condition, evaluated on a window of control points.
@@ -184,12 +198,7 @@ class EndCondition:
         for abs_beta, off, order in self._abs_points:
             th = theta[off : off + 3]
             s = [sum(bk * x for bk, x in zip(row, th, strict=True)) for row in abs_beta]
-            scale = s[0]
-            if order >= 2:
-                scale = s[1] + s[0] ** 2
-            if order >= 3:
-                scale = s[2] + 3.0 * s[0] * (s[1] + s[0] ** 2) + s[0] ** 3
-            total += scale
+            total += chain_scale(s, order)
         return total
 
     @functools.cached_property

@@ -510,7 +510,7 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
         m = data.shape[0] + 2
         status, q, it, hist = kernels.newton(
             np.ascontiguousarray(controls, dtype=float), np.ascontiguousarray(data), a, b,
-            *_compiled.newton_arguments(start, end), _bandwidth(start, end, m), float(tol),
+            _compiled.newton_arguments(start, end), _bandwidth(start, end, m), float(tol),
             int(max_iter), MAX_LINK_ANGLE, ROUNDING_FLOOR,
         )  # fmt: skip
         if status == kernels.OK:
