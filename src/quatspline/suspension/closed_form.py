@@ -75,6 +75,33 @@ def lower_arm_circle(gx: dict):
     return u, r_perp, np.cross(u, r_perp), gx["lower_ball_joint"]
 
 
+def check_nondegenerate(geometry: Geometry, pairs, arms) -> float:
+    """Raise ValueError naming coincident points or a ball joint on its arm's pivot axis.
+
+    ``pairs``: hardpoint names that must differ; ``arms``: ``"lower"``/``"upper"``,
+    whose ``{arm}_ball_joint`` must lie off the ``{arm}_arm_front``-``rear`` axis.
+    Returns the length (same units as the hardpoints) below which distances count as
+    zero: :data:`_DEGENERATE` times the geometry's size.
+    """
+    g, name = geometry.hardpoints, geometry.name
+    pts = np.stack(list(g.values()))
+    scale = max(float(np.linalg.norm(pts, axis=1).max()), float(np.ptp(pts, axis=0).max()))
+    tol = _DEGENERATE * scale
+    for a, b in pairs:
+        if np.linalg.norm(g[a] - g[b]) <= tol:
+            raise ValueError(f"geometry {name!r}: degenerate, {a} and {b} coincide")
+    for arm in arms:
+        axis = g[f"{arm}_arm_front"] - g[f"{arm}_arm_rear"]
+        axis = axis / np.linalg.norm(axis)
+        r = g[f"{arm}_ball_joint"] - g[f"{arm}_arm_front"]
+        if np.linalg.norm(r - np.dot(r, axis) * axis) <= tol:
+            raise ValueError(
+                f"geometry {name!r}: degenerate, {arm}_ball_joint lies on the {arm}-arm "
+                "pivot axis"
+            )
+    return tol
+
+
 def _signed_height(p, c1, c2, c3) -> float:
     n = np.cross(c2 - c1, c3 - c1)
     return float(np.dot(p - c1, n) / np.linalg.norm(n))
@@ -102,29 +129,17 @@ class ClosedFormChain:
     def __init__(self, geometry: Geometry):
         g = geometry.hardpoints
         self.geometry = geometry
-        scale = max(float(np.linalg.norm(v)) for v in g.values())
-        scale = max(scale, float(np.ptp(np.stack(list(g.values())), axis=0).max()))
-        tol = _DEGENERATE * scale
         name = geometry.name
-
-        for a, b in [
-            ("lower_arm_front", "lower_arm_rear"),
-            ("upper_arm_front", "upper_arm_rear"),
-            ("lower_ball_joint", "upper_ball_joint"),
-            ("tie_rod_inner", "tie_rod_outer"),
-        ]:
-            if np.linalg.norm(g[a] - g[b]) <= tol:
-                raise ValueError(f"geometry {name!r}: degenerate, {a} and {b} coincide")
-
-        for arm in ("lower", "upper"):
-            axis = g[f"{arm}_arm_front"] - g[f"{arm}_arm_rear"]
-            axis = axis / np.linalg.norm(axis)
-            r = g[f"{arm}_ball_joint"] - g[f"{arm}_arm_front"]
-            if np.linalg.norm(r - np.dot(r, axis) * axis) <= tol:
-                raise ValueError(
-                    f"geometry {name!r}: degenerate, {arm}_ball_joint lies on the {arm}-arm "
-                    "pivot axis"
-                )
+        tol = check_nondegenerate(
+            geometry,
+            pairs=[
+                ("lower_arm_front", "lower_arm_rear"),
+                ("upper_arm_front", "upper_arm_rear"),
+                ("lower_ball_joint", "upper_ball_joint"),
+                ("tie_rod_inner", "tie_rod_outer"),
+            ],
+            arms=["lower", "upper"],
+        )
         a0 = g["upper_ball_joint"] - g["lower_ball_joint"]
         b0 = g["tie_rod_outer"] - g["lower_ball_joint"]
         if np.linalg.norm(np.cross(a0, b0)) <= _TANGENT * np.linalg.norm(a0) * np.linalg.norm(b0):

@@ -43,9 +43,9 @@ import numpy as np
 
 from quatspline.suspension import _vec
 from quatspline.suspension.closed_form import (
-    _DEGENERATE,
     _TANGENT,
     WORKING_DTYPE,
+    check_nondegenerate,
     lower_arm_circle,
 )
 from quatspline.suspension.geometry import Geometry
@@ -86,25 +86,17 @@ class MacPhersonChain:
         g = geometry.hardpoints
         self.geometry = geometry
         name = geometry.name
-        pts = np.stack(list(g.values()))
-        scale = max(float(np.linalg.norm(pts, axis=1).max()), float(np.ptp(pts, axis=0).max()))
-        tol = _DEGENERATE * scale
-        for a, b in [
-            ("lower_arm_front", "lower_arm_rear"),
-            ("strut_top", "strut_lower"),
-            ("tie_rod_inner", "tie_rod_outer"),
-            ("lower_ball_joint", "strut_top"),
-            ("lower_ball_joint", "tie_rod_outer"),
-        ]:
-            if np.linalg.norm(g[a] - g[b]) <= tol:
-                raise ValueError(f"geometry {name!r}: degenerate, {a} and {b} coincide")
-        axis = g["lower_arm_front"] - g["lower_arm_rear"]
-        axis = axis / np.linalg.norm(axis)
-        r = g["lower_ball_joint"] - g["lower_arm_front"]
-        if np.linalg.norm(r - np.dot(r, axis) * axis) <= tol:
-            raise ValueError(
-                f"geometry {name!r}: degenerate, lower_ball_joint lies on the lower-arm pivot axis"
-            )
+        tol = check_nondegenerate(
+            geometry,
+            pairs=[
+                ("lower_arm_front", "lower_arm_rear"),
+                ("strut_top", "strut_lower"),
+                ("tie_rod_inner", "tie_rod_outer"),
+                ("lower_ball_joint", "strut_top"),
+                ("lower_ball_joint", "tie_rod_outer"),
+            ],
+            arms=["lower"],
+        )
 
         x = WORKING_DTYPE
         gx = {k: np.asarray(v, dtype=x) for k, v in g.items()}
