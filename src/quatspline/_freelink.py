@@ -297,16 +297,7 @@ def boundary_homotopy(data, a, b, first, second, guess, tol, max_iter, history):
         new = min(1.0, mu + dmu)
         ends = [Blend(f, s_, new) for f, s_ in zip(first, second, strict=True)]
         system = _System(data, a, b, *ends)
-        sub: list = []
-        qn, wn, ok, _ = _newton(
-            system,
-            data,
-            q,
-            w,
-            tol if new == 1.0 else max(tol, 1e-10),
-            min(max_iter, _CORRECTOR_STEPS),
-            sub,
-        )
+        qn, wn, ok, sub = _corrector(system, data, q, w, new == 1.0, tol, max_iter)
         used += len(sub)
         if ok:
             history.extend(sub[1:])
@@ -320,6 +311,17 @@ def boundary_homotopy(data, a, b, first, second, guess, tol, max_iter, history):
         # The last corrector ran with the blend at mu = 1: exactly the second ends.
         return q, w, True, ""
     return q, w, False, "boundary homotopy did not reach mu = 1"
+
+
+def _corrector(system, data, q, w, final, tol, max_iter):
+    """Newton of one continuation step: to ``tol`` at the end, else to 1e-10, in few steps.
+
+    Returns (q, w, converged, history of this corrector).
+    """
+    sub: list = []
+    step_tol = tol if final else max(tol, 1e-10)
+    qn, wn, ok, _ = _newton(system, data, q, w, step_tol, min(max_iter, _CORRECTOR_STEPS), sub)
+    return qn, wn, ok, sub
 
 
 def _max_norm(v):
@@ -470,17 +472,7 @@ def _continuation(data, a, b, ends, tol, max_iter, history):
         else:
             # Predictor: links scaled with lambda, the controls kept.
             qp, wp = q, w * (new / lam)
-        sub: list = []
-        final = new == 1.0
-        qn, wn, ok, _ = _newton(
-            system,
-            target,
-            qp,
-            wp,
-            tol if final else max(tol, 1e-10),
-            min(max_iter, _CORRECTOR_STEPS),
-            sub,
-        )
+        qn, wn, ok, sub = _corrector(system, target, qp, wp, new == 1.0, tol, max_iter)
         used += len(sub)
         jump = float(np.max(np.abs(wn - wp))) if ok else np.inf
         if ok and jump <= MAX_JUMP:
