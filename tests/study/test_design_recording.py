@@ -3,7 +3,7 @@
 import numpy as np
 import pandas as pd
 import pytest
-from rerun.chunk import RrdReader
+from rrd_readback import blueprint_fields, entity_batches, timed
 from test_time_panel import assert_time_panel_holds_cursor
 
 from quatspline.study.design_recording import TIMELINE, write_design_recording
@@ -26,23 +26,10 @@ def _frames():
     return pd.concat(tables, ignore_index=True), pd.concat(errors, ignore_index=True)
 
 
-def _chunks(path):
-    out = {}
-    for chunk in RrdReader(path).stream().to_chunks():
-        out.setdefault(str(chunk.entity_path), []).append(chunk.to_record_batch())
-    return out
-
-
 def _timed(batches, suffix):
-    times, vals = [], []
-    for b in batches:
-        names = [n for n in b.schema.names if n.endswith(suffix)]
-        if names and TIMELINE in b.schema.names:
-            times.append(b.column(TIMELINE).to_numpy())
-            vals += [v[0] for v in b.column(names[0]).to_pylist()]
-    t = np.concatenate(times)
-    order = np.argsort(t, kind="stable")
-    return t[order], np.array(vals)[order]
+    """(travel_um, scalar values) of a scalar series, sorted by time."""
+    t, rows = timed(batches, suffix)
+    return t, np.array([v[0] for v in rows])
 
 
 @pytest.fixture(scope="module")
@@ -55,7 +42,7 @@ def design_rrd(tmp_path_factory):
 
 def test_points_of_each_design_on_their_lane(design_rrd):
     path, tables, _ = design_rrd
-    chunks = _chunks(path)
+    chunks = entity_batches(path)
     lanes = sorted(k for k in chunks if k.startswith("/points/"))
     assert len(lanes) == len(DESIGNS)
     for k, (strategy, boundary, tol, pts) in enumerate(DESIGNS):
@@ -67,7 +54,7 @@ def test_points_of_each_design_on_their_lane(design_rrd):
 
 def test_error_curves_and_tolerances(design_rrd):
     path, _, errors = design_rrd
-    chunks = _chunks(path)
+    chunks = entity_batches(path)
     for strategy, boundary, tol, _ in DESIGNS:
         g = errors[
             (errors.strategy == strategy) & (errors.boundary == boundary) & (errors.tol_rad == tol)
@@ -83,7 +70,7 @@ def test_error_curves_and_tolerances(design_rrd):
 
 def test_text_panel_lists_every_design(design_rrd):
     path, *_ = design_rrd
-    (batch,) = [b for b in _chunks(path)["/description"]]
+    (batch,) = [b for b in entity_batches(path)["/description"]]
     text = batch.column(next(n for n in batch.schema.names if n.endswith("text"))).to_pylist()[0][0]
     assert "`hmmwv_front`" in text and "2 atan2" in text
     assert "| 1 | constant-angle | paper | tol 1e-06 rad | 9 |" in text
@@ -93,18 +80,10 @@ def test_text_panel_lists_every_design(design_rrd):
 
 def test_blueprint_shows_the_whole_travel(design_rrd):
     path, *_ = design_rrd
-    reader = RrdReader(path)
-    (store,) = reader.blueprints()
-    ranges = []
-    classes = []
-    panel = {}
-    for chunk in reader.stream(store=store).to_chunks():
-        row = {k.split(":")[-1]: v for k, v in chunk.to_record_batch().to_pylist()[0].items()}
-        if "ranges" in row:
-            ranges.append(row["ranges"])
-        classes += row.get("class_identifier", [])
-        if str(chunk.entity_path) == "/time_panel":
-            panel.update(row)
+    bp = blueprint_fields(path)
+    ranges = [f["ranges"] for f in bp.values() if "ranges" in f]
+    classes = [c for f in bp.values() for c in f.get("class_identifier", [])]
+    panel = bp["/time_panel"]
     assert sorted(classes) == ["TextDocument", "TimeSeries", "TimeSeries"]
     want = [{"timeline": TIMELINE, "range": {"start": -80000, "end": 80000}}]
     assert ranges == [want, want]
@@ -119,7 +98,7 @@ def test_the_drawn_error_can_fail(design_rrd, tmp_path):
     path = tmp_path / "bad.rrd"
     write_design_recording(path, tables, bad, "bad")
     s, b, tol, _ = DESIGNS[0]
-    _, v = _timed(_chunks(path)[f"/error/{s}_{b}_tol_{tol:.0e}"], "Scalars:scalars")
+    _, v = _timed(entity_batches(path)[f"/error/{s}_{b}_tol_{tol:.0e}"], "Scalars:scalars")
     g = errors[(errors.strategy == s) & (errors.boundary == b) & (errors.tol_rad == tol)]
     assert not np.allclose(v, np.log10(np.maximum(g.err_rad, 1e-16)))
 
@@ -147,4 +126,4 @@ def test_a_design_without_tolerance_is_drawn(tmp_path):
     errors["tol_rad"] = errors.tol_rad.where(errors.strategy != "constant-angle")
     path = tmp_path / "x.rrd"
     write_design_recording(path, tables, errors, "x")
-    assert "/points/constant-angle_paper_no_tol" in _chunks(path)
+    assert "/points/constant-angle_paper_no_tol" in entity_batches(path)

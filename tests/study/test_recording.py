@@ -5,7 +5,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 import pytest
-from rerun.chunk import RrdReader
+from rrd_readback import blueprint_fields as _blueprint
+from rrd_readback import column as _column
+from rrd_readback import entity_batches as _recording_chunks
+from rrd_readback import timed as _timed
 from scipy.spatial.transform import Rotation
 from test_time_panel import assert_time_panel_holds_cursor
 
@@ -56,48 +59,6 @@ def _errors(travel, boundaries=("paper", "natural")):
         e = (k + 1) * 1e-3 * np.abs(np.sin(np.pi * travel / 20.0))
         rows.append(pd.DataFrame({"boundary": b, "travel_mm": travel, "theta_e": e}))
     return pd.concat(rows, ignore_index=True)
-
-
-def _recording_chunks(path):
-    out = {}
-    for chunk in RrdReader(path).stream().to_chunks():
-        out.setdefault(str(chunk.entity_path), []).append(chunk.to_record_batch())
-    return out
-
-
-def _blueprint(path):
-    """Blueprint entity path -> {component name: first row value}."""
-    reader = RrdReader(path)
-    (store,) = reader.blueprints()
-    out = {}
-    for chunk in reader.stream(store=store).to_chunks():
-        row = chunk.to_record_batch().to_pylist()[0]
-        fields = out.setdefault(str(chunk.entity_path), {})
-        fields.update({k.split(":")[-1]: v for k, v in row.items()})
-    return out
-
-
-def _column(batches, suffix):
-    """Values of the component column ending in ``suffix``, over the batches that hold it."""
-    vals = []
-    for b in batches:
-        names = [n for n in b.schema.names if n.endswith(suffix)]
-        if names:
-            vals += b.column(names[0]).to_pylist()
-    return vals
-
-
-def _timed(batches, suffix):
-    """(travel_um, values) of a component logged on the timeline, sorted by time."""
-    times, vals = [], []
-    for b in batches:
-        names = [n for n in b.schema.names if n.endswith(suffix)]
-        if names and TIMELINE in b.schema.names:
-            times.append(b.column(TIMELINE).to_numpy())
-            vals += b.column(names[0]).to_pylist()
-    t = np.concatenate(times)
-    order = np.argsort(t, kind="stable")
-    return t[order], [vals[k] for k in order]
 
 
 @pytest.fixture(scope="module")

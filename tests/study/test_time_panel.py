@@ -2,6 +2,7 @@
 
 import pytest
 import rerun as rr
+from rrd_readback import blueprint_fields
 
 from quatspline.study.time_panel import FPS, start_um, time_panel
 
@@ -44,8 +45,6 @@ def test_an_empty_travel_range_is_refused(lo, hi):
 
 
 def _panel_fields(tmp_path, panel):
-    from rerun.chunk import RrdReader
-
     rec = rr.RecordingStream("time-panel-test", recording_id="time-panel-test")
     path = tmp_path / "panel.rrd"
     rec.save(path, default_blueprint=rr.blueprint.Blueprint(panel))
@@ -53,13 +52,7 @@ def _panel_fields(tmp_path, panel):
     rec.log("x", rr.Scalars(1.0))
     rec.flush()
     rec.disconnect()
-    reader = RrdReader(path)
-    (store,) = reader.blueprints()
-    fields = {}
-    for chunk in reader.stream(store=store).to_chunks():
-        if str(chunk.entity_path) == "/time_panel":
-            row = chunk.to_record_batch().to_pylist()[0]
-            fields.update({k.split(":")[-1]: v for k, v in row.items()})
+    fields = blueprint_fields(path).get("/time_panel", {})
     assert fields, "no /time_panel in the blueprint"
     return fields
 
