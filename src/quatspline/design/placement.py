@@ -20,10 +20,9 @@ fine uniform sampling), which the paper's constant-angle points divide evenly.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from quatspline.metrics import rotation_angle
+from quatspline.suspension.sampling import equal_angle_step
 
 __all__ = [
     "AdaptiveSampler",
@@ -117,7 +116,6 @@ def constant_angle(
     t = coordinate.travel_at(np.linspace(0.0, 1.0, n))
     if n <= 2:
         return t
-    rows = np.arange(n - 1)
     best, best_spread = t, np.inf
     for _ in range(max_iter):
         q = source.quat(t)
@@ -132,26 +130,7 @@ def constant_angle(
         w = _body_rates(source, t, rate)
         u = rel[:, :3] * np.where(rel[:, 3:] < 0.0, -1.0, 1.0)
         u = u / np.linalg.norm(u, axis=1)[:, None]
-        d_next = np.einsum("ij,ij->i", u, w[1:])
-        d_prev = -np.einsum("ij,ij->i", u, w[:-1])
-        jac = sp.coo_array(
-            (
-                np.concatenate([d_next[:-1], d_prev[1:], -np.ones(n - 1)]),
-                (
-                    np.concatenate([rows[:-1], rows[1:], rows]),
-                    np.concatenate([rows[:-1], rows[:-1], np.full(n - 1, n - 2)]),
-                ),
-            ),
-            shape=(n - 1, n - 1),
-        )
-        dt = np.atleast_1d(spla.spsolve(jac.tocsc(), -(phi - h)))[:-1]
-        for _ in range(60):  # keep the travels strictly increasing
-            cand = t.copy()
-            cand[1:-1] += dt
-            if np.all(np.diff(cand) > 0.0):
-                break
-            dt = 0.5 * dt
-        t = cand
+        t = equal_angle_step(t, phi, u, w)
     return best
 
 

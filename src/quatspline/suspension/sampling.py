@@ -207,7 +207,6 @@ def constant_angle_travel(
     t = np.interp(np.linspace(0.0, cum[-1], n), cum, fine)
     t[0], t[-1] = lo, hi
     history = []
-    rows = np.arange(n - 1)
     for it in range(max_iter + 1):
         st = model.state(t)
         rel = st.rotation[:-1].inv() * st.rotation[1:]
@@ -220,30 +219,7 @@ def constant_angle_travel(
         if it == max_iter:
             break
         u = rotvec / np.linalg.norm(rotvec, axis=1)[:, None]
-        d_next = np.einsum("ij,ij->i", u, st.omega_body[1:])  # d phi_i / d t_{i+1}
-        d_prev = -np.einsum("ij,ij->i", u, st.omega_body[:-1])  # d phi_i / d t_i
-        h = float(np.mean(phi))
-        # unknowns: t_1..t_{n-2} (columns 0..n-3), h (column n-2)
-        jac = sp.coo_array(
-            (
-                np.concatenate([d_next[:-1], d_prev[1:], -np.ones(n - 1)]),
-                (
-                    np.concatenate([rows[:-1], rows[1:], rows]),
-                    np.concatenate([rows[:-1], rows[:-1], np.full(n - 1, n - 2)]),
-                ),
-            ),
-            shape=(n - 1, n - 1),
-        )
-        step = np.atleast_1d(spla.spsolve(jac.tocsc(), -(phi - h)))
-        dt = step[:-1]
-        # keep the travels strictly increasing (damped step if needed)
-        for _ in range(60):
-            cand = t.copy()
-            cand[1:-1] += dt
-            if np.all(np.diff(cand) > 0.0):
-                break
-            dt = 0.5 * dt
-        t = cand
+        t = equal_angle_step(t, phi, u, st.omega_body)
     raise ConvergenceError(
         f"constant-angle travels: spread {spread:.3g} > rtol {rtol:g} after {max_iter} "
         f"Newton iterations (n={n}, angle {np.mean(phi):.3g} rad)",
@@ -251,6 +227,42 @@ def constant_angle_travel(
         residual=spread,
         history=history,
     )
+
+
+def equal_angle_step(t, phi, axes, omega_body):
+    """One Newton step of ``angle_i = h`` (all i) for the interior travels and ``h``.
+
+    ``t`` (n,) travels (mm), ``phi`` (n - 1,) angles (rad) between successive
+    orientations, ``axes`` (n - 1, 3) the unit axes of those relative rotations,
+    ``omega_body`` (n, 3) body rates (rad/mm) at ``t``: ``d phi_i / d t_{i+1} =
+    u_i . w(t_{i+1})`` and ``d phi_i / d t_i = -u_i . w(t_i)``. Returns the new
+    travels, with the step halved until they are strictly increasing; the ends
+    stay where they are.
+    """
+    n = t.size
+    rows = np.arange(n - 1)
+    d_next = np.einsum("ij,ij->i", axes, omega_body[1:])
+    d_prev = -np.einsum("ij,ij->i", axes, omega_body[:-1])
+    h = float(np.mean(phi))
+    # unknowns: t_1..t_{n-2} (columns 0..n-3), h (column n-2)
+    jac = sp.coo_array(
+        (
+            np.concatenate([d_next[:-1], d_prev[1:], -np.ones(n - 1)]),
+            (
+                np.concatenate([rows[:-1], rows[1:], rows]),
+                np.concatenate([rows[:-1], rows[:-1], np.full(n - 1, n - 2)]),
+            ),
+        ),
+        shape=(n - 1, n - 1),
+    )
+    dt = np.atleast_1d(spla.spsolve(jac.tocsc(), -(phi - h)))[:-1]
+    for _ in range(60):  # keep the travels strictly increasing (damped step)
+        cand = t.copy()
+        cand[1:-1] += dt
+        if np.all(np.diff(cand) > 0.0):
+            break
+        dt = 0.5 * dt
+    return cand
 
 
 def datapoints_table(model: DoubleWishbone, travel) -> pd.DataFrame:
