@@ -18,6 +18,7 @@ fit on a machine pays the compilation (a few seconds).
 
 from __future__ import annotations
 
+import functools
 import os
 
 import numpy as np
@@ -26,21 +27,22 @@ __all__ = ["enabled", "kernels", "newton_arguments"]
 
 ENV = "QUATSPLINE_COMPILED"
 _KINDS = {"paper": 0, "natural": 1, "clamped": 2, "not-a-knot": 3}
-_state = {"tried": False, "module": None}
+
+
+@functools.cache
+def _load():
+    try:
+        from quatspline import _numba_kernels
+    except ImportError:  # numba not installed
+        return None
+    return _numba_kernels
 
 
 def kernels():
     """The compiled kernels module, or None (numba missing, or ``QUATSPLINE_COMPILED=0``)."""
     if os.environ.get(ENV, "1").strip() == "0":
         return None
-    if not _state["tried"]:
-        _state["tried"] = True
-        try:
-            from quatspline import _numba_kernels
-        except ImportError:  # numba not installed
-            _numba_kernels = None
-        _state["module"] = _numba_kernels
-    return _state["module"]
+    return _load()
 
 
 def enabled() -> bool:
