@@ -70,7 +70,7 @@ design:
 # with end-rate columns), solver and peer; results in results/tables/{name}/, figures in
 # results/figures/tables/{name}/, the error check in results/tables.csv and the report.
 # Without `truth` the report shows the error estimated from the table alone.
-# The example, made by `python -m quatspline.study.example_table configs/tables`: the sedan's
+# The example, made by `python -m quatspline.study.studies.example_table configs/tables`: the sedan's
 # exact model at 40 Chebyshev-Lobatto travels as rotation matrices and wheel centres.
 tables:
   - name: sedan_rig

@@ -1,6 +1,6 @@
 # Checkable claims of Houdek, Verlinden & Hajzman, "Non-uniform quaternion spline
 # interpolation in vehicle kinematics" (seed paper), as data. Each claim names a
-# check implemented in quatspline.study.claims and the thresholds of its verdict:
+# check implemented in quatspline.study.report.claims and the thresholds of its verdict:
 # "reproduced" within `reproduced`, "partly" within `partly`, otherwise "not".
 # All checks use the paper's method (config key paper_method) on each geometry;
 # theta_e = error angle / mean angle between successive data points.

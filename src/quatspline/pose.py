@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.interpolate import CubicSpline, PPoly
 
-from quatspline import _validate
+from quatspline.rotations import validation
 from quatspline.spline import QuaternionBSpline
 
 __all__ = ["POSE_FORMAT", "POSE_VERSION", "POSITION_BC", "PoseSpline"]
@@ -187,7 +187,7 @@ class PoseSpline:
         if isinstance(order, bool) or order not in (0, 1, 2, 3):
             raise ValueError(f"order must be 0, 1, 2 or 3, got {order!r}")
         s = self.orientation
-        tq = _validate.query_times(t, s.times[0], s.times[-1], s.extrapolate)
+        tq = validation.query_times(t, s.times[0], s.times[-1], s.extrapolate)
         return self.position(tq, order)
 
     def pose(self, t):

@@ -13,33 +13,21 @@ from __future__ import annotations
 import bisect
 import functools
 import math
-import warnings
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.transform import Rotation
 
-from quatspline import (
-    _fasteval,
-    _fastfit,
-    _freelink,
-    _kernel,
-    _quat,
-    _rotation,
-    _sweep,
-    _validate,
-    spline_file,
-)
-from quatspline._fasteval import SegmentTable
-from quatspline.basis import (
-    KNOT_EXTENSIONS,
-    cumulative_basis,
-    extend_knots,
-    interpolation_weights,
-)
-from quatspline.boundary import BOUNDARIES, EndCondition
-from quatspline.errors import ConvergenceError, CurveWarning
-from quatspline.solvers import SolveResult, fixed_point, newton
+from quatspline import spline_file
+from quatspline.basis import segment
+from quatspline.basis.cumulative import KNOT_EXTENSIONS, cumulative_basis, extend_knots
+from quatspline.basis.segment_table import SegmentTable, evaluate_point, point_rows
+from quatspline.errors import ConvergenceError
+from quatspline.fit.end_conditions import BOUNDARIES
+from quatspline.fit.interpolation_fast import link_vectors, relative_angles
+from quatspline.fit.solve import solve
+from quatspline.rotations import quaternion, validation
+from quatspline.rotations.scipy_rotations import from_unit_quat
 
 __all__ = ["QuaternionBSpline", "SOLVERS", "BOUNDARIES"]
 
@@ -51,73 +39,6 @@ _SMALL_BATCH = 8  # up to this many query times: the Python-float path, point by
 _TOO_FAR = "query time too far beyond the data range: the extrapolated end polynomials overflow"
 #: Max angle (rad) between an accepted curve and its data (or 10 tol if larger).
 CURVE_TOL = 1e-12
-# Data steps (rad) above which the shortest-arc Newton is not tried: its links
-# would reach pi almost at once (random rotations); free links go straight on.
-_SHORTEST_ARC_STEPS = 0.5 * np.pi
-
-
-def _solve_newton(data, a, b, start, end, tol, max_iter, guess=None):
-    """Shortest-arc banded Newton; where it gives up, free-link Newton (links beyond pi).
-
-    ``guess``: the initial controls (default: :func:`quatspline._freelink.initial_state`).
-    Returns the solve result and the links (None: shortest arcs of the controls).
-    """
-    steps = _fastfit.relative_angles(data[:-1], data[1:])
-    if steps.size and float(np.max(steps)) > _SHORTEST_ARC_STEPS:
-        first = ConvergenceError("skipped: data steps above 90 degrees", iterations=0)
-    else:
-        try:
-            if guess is None:
-                guess = _freelink.initial_state(data)[0]
-            return newton(guess, data, a, b, start, end, tol, max_iter), None
-        except ConvergenceError as err:
-            first = err
-
-    def ends(lam):
-        # End conditions of the data scaled by lam along their geodesics.
-        if lam == 1.0:
-            return start, end
-        if start.kind == "paper":
-            q0, _ = _freelink.initial_state(_freelink.geodesic_scaled(data, lam))
-            targets = (q0[0], q0[-1])
-        elif start.kind == "clamped":
-            targets = (lam * start.target, lam * end.target)
-        else:
-            return start, end
-        return tuple(
-            EndCondition(c.kind, c.side, c.coeffs, c.h, tgt)
-            for c, tgt in zip((start, end), targets, strict=True)
-        )
-
-    via = None
-    if start.kind in ("not-a-knot", "clamped"):
-        via = tuple(EndCondition("natural", c.side, c.coeffs, c.h) for c in (start, end))
-    fl = _freelink.solve(data, a, b, ends, tol, max_iter, via=via)
-    # One history: the first stage's from its initial guess, then each further step.
-    history = list(first.history) + list(fl.history[1:] if first.history else fl.history)
-    iterations = (first.iterations or 0) + fl.iterations
-    if not fl.converged:
-        raise ConvergenceError(
-            f"no interpolating curve found (boundary {start.kind!r}): shortest-arc Newton: "
-            f"{first}; free-link Newton: {fl.reason}. Try another boundary, more data points "
-            "between large rotation steps (steps near 180 degrees are ambiguous), or a larger "
-            "max_iter",
-            iterations=iterations,
-            residual=history[-1] if history else None,
-            history=history,
-        )
-    if fl.multistart:
-        worst = float(np.sqrt(np.max(np.sum(fl.links**2, axis=1))))
-        warnings.warn(
-            f"the only {start.kind!r} curve found through these data (by Newton from "
-            f"perturbed starts, after continuation failed) turns by up to {worst:.3g} rad "
-            f"({worst / (2 * np.pi):.1f} turns) between neighbouring control points; it "
-            "interpolates and meets the end conditions, but spins between the data. Consider "
-            "boundary='natural' or more data points between large rotation steps",
-            CurveWarning,
-            stacklevel=3,
-        )
-    return SolveResult(fl.controls, iterations, history), fl.links
 
 
 class QuaternionBSpline:
@@ -163,7 +84,7 @@ class QuaternionBSpline:
         ``"newton"`` (default, every boundary): Newton's method on the Lie
         algebra with a banded solve per step and shortest-arc links; where it
         gives up (a link nears pi, or no step decreases the residual), Newton
-        with free links (:mod:`quatspline._freelink`: line search, then path
+        with free links (:mod:`quatspline.fit.free_links`: line search, then path
         following from geodesically scaled data, and for not-a-knot and
         clamped ends from the natural solution). ``"fixed-point"``: the
         paper's eq. (14), Gauss-Seidel sweeps from ``q_i = Q_i``
@@ -187,7 +108,7 @@ class QuaternionBSpline:
         so do query times so far out that the polynomials overflow.
     knot_extension : {"repeat", "mirror"}
         How the three knots beyond each end are placed
-        (:func:`quatspline.basis.extend_knots`); "repeat" repeats the end
+        (:func:`quatspline.basis.cumulative.extend_knots`); "repeat" repeats the end
         spacing.
     scalar_first : bool
         For array ``rotations`` only, as scipy's ``Rotation.from_quat``:
@@ -259,15 +180,15 @@ class QuaternionBSpline:
         knot_extension: str = "repeat",
         scalar_first: bool = False,
     ):
-        _validate.choice(boundary, BOUNDARIES, "boundary")
-        _validate.choice(solver, SOLVERS, "solver")
-        _validate.choice(knot_extension, KNOT_EXTENSIONS, "knot_extension")
+        validation.choice(boundary, BOUNDARIES, "boundary")
+        validation.choice(solver, SOLVERS, "solver")
+        validation.choice(knot_extension, KNOT_EXTENSIONS, "knot_extension")
         min_points = 4 if boundary == "not-a-knot" or knot_extension == "mirror" else 2
-        t = _validate.times_array(times, min_points)
-        data = _validate.quaternions(
-            rotations, t.size, _validate.flag(scalar_first, "scalar_first")
+        t = validation.times_array(times, min_points)
+        data = validation.quaternions(
+            rotations, t.size, validation.flag(scalar_first, "scalar_first")
         )
-        extrapolate = _validate.flag(extrapolate, "extrapolate")
+        extrapolate = validation.flag(extrapolate, "extrapolate")
         if solver == "fixed-point" and boundary != "paper":
             raise ValueError(
                 f"solver='fixed-point' (the paper's eq. 14) supports only boundary='paper', "
@@ -276,17 +197,17 @@ class QuaternionBSpline:
         if boundary == "clamped":
             if start_rate is None or end_rate is None:
                 raise ValueError("boundary='clamped' needs both start_rate and end_rate")
-            start_rate = _validate.rate(start_rate, "start_rate")
-            end_rate = _validate.rate(end_rate, "end_rate")
+            start_rate = validation.rate(start_rate, "start_rate")
+            end_rate = validation.rate(end_rate, "end_rate")
         elif start_rate is not None or end_rate is not None:
             raise ValueError(
                 f"start_rate and end_rate apply only to boundary='clamped', not {boundary!r}"
             )
-        self.tol = _validate.positive_float(tol, "tol")
+        self.tol = validation.positive_float(tol, "tol")
         self.max_iter = (
             _DEFAULT_MAX_ITER[solver]
             if max_iter is None
-            else _validate.positive_int(max_iter, "max_iter")
+            else validation.positive_int(max_iter, "max_iter")
         )
         self.boundary, self.solver, self.extrapolate = boundary, solver, extrapolate
         self.knot_extension = knot_extension
@@ -299,34 +220,24 @@ class QuaternionBSpline:
         self.knots.setflags(write=False)
         self._coeffs = cumulative_basis(self.knots)
         self._h = np.diff(t)
-        a, b = interpolation_weights(self._coeffs)
-
-        # Paper eq. (17), (19): reflect the first and last data steps.
-        q_start, q_end = (np.array(q) for q in _sweep.paper_end_controls(data))
-        start, end = (
-            EndCondition(boundary, side, self._coeffs, self._h, target)
-            for side, target in (
-                ("start", q_start if boundary == "paper" else start_rate),
-                ("end", q_end if boundary == "paper" else end_rate),
-            )
+        result = solve(
+            data,
+            self._coeffs,
+            self._h,
+            boundary,
+            solver,
+            (start_rate, end_rate),
+            self.tol,
+            self.max_iter,
         )
-        if solver == "fixed-point":
-            result = fixed_point(data, a, b, q_start, q_end, self.tol, self.max_iter)
-            links = None
-        else:
-            # Initial guess q_c = Q_c with the paper's end controls (what scipy assumes).
-            guess = np.concatenate([q_start[None], data, q_end[None]])
-            result, links = _solve_newton(
-                data, a, b, start, end, self.tol, self.max_iter, guess=guess
-            )
         self.iterations = result.iterations
         self.residual_history = result.history
         self.converged = result.converged
-        self._set_state(result.controls, links)
+        self._set_state(result.controls, result.links)
         # Max angle between s(T_i) (the fast evaluation path) and Q_i.
         curve = np.empty((t.size, 4))
         self._fast.evaluate(t, 0, curve)
-        self.residual = float(np.max(_fastfit.relative_angles(curve, data)))
+        self.residual = float(np.max(relative_angles(curve, data)))
         if not self.residual <= max(10.0 * self.tol, CURVE_TOL):
             raise ConvergenceError(
                 f"the solved curve misses the data by {self.residual:.3g} rad at the data "
@@ -345,8 +256,8 @@ class QuaternionBSpline:
         if not exact:
             q /= np.sqrt(np.sum(q * q, axis=1))[:, None]
         if links is None:
-            q = _quat.continuous_signs(q)
-            links = _fastfit.link_vectors(q)
+            q = quaternion.continuous_signs(q)
+            links = link_vectors(q)
         links = np.array(links, dtype=float)
         self._controls, self._links = q, links
         self._fast = SegmentTable.from_controls(self.times, self._coeffs, q, links)
@@ -365,7 +276,7 @@ class QuaternionBSpline:
 
     @functools.cached_property
     def _seg_theta2(self) -> np.ndarray:
-        return sliding_window_view(_quat.dot3(self._links, self._links), 3)
+        return sliding_window_view(quaternion.dot3(self._links, self._links), 3)
 
     def save(self, path, metadata: dict | None = None) -> None:
         """Write the spline to a JSON file (format: :mod:`quatspline.spline_file`).
@@ -386,10 +297,10 @@ class QuaternionBSpline:
         doc = spline_file.read(path)
         self = cls.__new__(cls)
         try:
-            _validate.choice(doc["boundary"], BOUNDARIES, "boundary")
-            _validate.choice(doc["solver"], SOLVERS, "solver")
-            _validate.choice(doc["knot_extension"], KNOT_EXTENSIONS, "knot_extension")
-            t = _validate.times_array(doc["times"], 2)
+            validation.choice(doc["boundary"], BOUNDARIES, "boundary")
+            validation.choice(doc["solver"], SOLVERS, "solver")
+            validation.choice(doc["knot_extension"], KNOT_EXTENSIONS, "knot_extension")
+            t = validation.times_array(doc["times"], 2)
         except ValueError as err:
             raise ValueError(f"{path}: spline file: {err}") from None
         knots = extend_knots(t, doc["knot_extension"])
@@ -449,9 +360,9 @@ class QuaternionBSpline:
             A Rotation (single for scalar ``t``) for ``order=0``, else an
             array of shape (N, 3) or (3,).
         """
-        order = _validate.order(order)
+        order = validation.order(order)
         if frame != "body":
-            _validate.choice(frame, _FRAMES, "frame")
+            validation.choice(frame, _FRAMES, "frame")
         fast = order == 0 or (order == 1 and frame == "body")
         if fast:
             # One or a few query times: Python floats, point by point.
@@ -463,8 +374,8 @@ class QuaternionBSpline:
                     return self._point(float(arr), order)
                 if arr.ndim == 1 and 0 < arr.size <= _SMALL_BATCH:
                     out = np.array([self._point_values(x, order) for x in arr.tolist()])
-                    return _rotation.from_unit_quat(out) if order == 0 else out
-        tq = _validate.query_times(t, self.times[0], self.times[-1], self.extrapolate)
+                    return from_unit_quat(out) if order == 0 else out
+        tq = validation.query_times(t, self.times[0], self.times[-1], self.extrapolate)
         scalar = tq.ndim == 0
         tq = np.atleast_1d(tq)
         out = np.empty((tq.size, 4 if order == 0 else 3))
@@ -477,7 +388,7 @@ class QuaternionBSpline:
         if self.extrapolate and not np.all(np.isfinite(out)):
             raise ValueError(_TOO_FAR)
         if order == 0:
-            return _rotation.from_unit_quat(out[0] if scalar else out)
+            return from_unit_quat(out[0] if scalar else out)
         return out[0] if scalar else out
 
     def _point_values(self, x: float, order: int) -> list:
@@ -485,10 +396,10 @@ class QuaternionBSpline:
         times = self._times_list
         if not times[0] <= x <= times[-1]:
             if not self.extrapolate or not math.isfinite(x):
-                _validate.query_times(x, self.times[0], self.times[-1], self.extrapolate)
+                validation.query_times(x, self.times[0], self.times[-1], self.extrapolate)
         seg = min(max(bisect.bisect_right(times, x) - 1, 0), len(times) - 2)
         try:
-            out = _fasteval.evaluate_point(self._rows[seg], x, order)
+            out = evaluate_point(self._rows[seg], x, order)
         except (ValueError, OverflowError):  # math.sin(inf): the polynomials overflowed
             raise ValueError(_TOO_FAR) from None
         if not all(map(math.isfinite, out)):
@@ -498,12 +409,12 @@ class QuaternionBSpline:
     def _point(self, x: float, order: int):
         out = self._point_values(x, order)
         if order == 0:
-            return _rotation.from_unit_quat(out)
+            return from_unit_quat(out)
         return np.array(out)
 
     @functools.cached_property
     def _rows(self) -> list:
-        return _fasteval.point_rows(self._fast)
+        return point_rows(self._fast)
 
     @functools.cached_property
     def _times_list(self) -> list:
@@ -518,8 +429,8 @@ class QuaternionBSpline:
             s = seg[sl]
             h = self._h[s]
             u = (tq[sl] - self.times[s]) / h
-            beta = _kernel.basis_derivatives(self._coeffs[s], u, h, max(order, 0))
-            quat, derivs = _kernel.evaluate(
+            beta = segment.basis_derivatives(self._coeffs[s], u, h, max(order, 0))
+            quat, derivs = segment.evaluate(
                 self._seg_prev[s],
                 self._seg_links[s],
                 self._seg_theta2[s],
@@ -531,5 +442,5 @@ class QuaternionBSpline:
                 out[sl] = quat
                 continue
             if frame == "space":
-                derivs = _kernel.to_space_frame(quat, derivs)
+                derivs = segment.to_space_frame(quat, derivs)
             out[sl] = derivs[order - 1]

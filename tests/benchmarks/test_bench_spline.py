@@ -6,7 +6,7 @@ Skipped in the normal run (``--benchmark-skip`` in pyproject's addopts). Run wit
     pytest tests/benchmarks --benchmark-only --benchmark-json=results/benchmarks/benchmarks.json
 
 (the second is what the pipeline's opt-in ``benchmarks`` target runs;
-:func:`quatspline.study.benchmarks.benchmarks_table` turns the JSON into
+:func:`quatspline.study.studies.benchmarks.benchmarks_table` turns the JSON into
 ``results/benchmarks.csv``). Each pytest-benchmark group is one task at one
 size, ``"<kind> n=<n>"``, so its table compares the methods measured in the
 same run; ``extra_info`` records ``kind``, ``method`` and ``n``:
@@ -21,7 +21,7 @@ same run; ``extra_info`` records ``kind``, ``method`` and ``n``:
 * ``fit``: construction from ``n`` data rotations -- Newton with each of the
   four end conditions and the paper's fixed-point iteration (n <= 1000)
   against the ``RotationSpline`` constructor. The solves are compiled when
-  numba is installed (``quatspline._compiled``, the ``fast`` extra); the
+  numba is installed (``quatspline.fit.compiled``, the ``fast`` extra); the
   methods ending in ``[numpy]`` time the numpy path in the same run;
 * ``fit_random``: the same on random rotations (steps up to 180 degrees, the
   free-link path);
@@ -39,7 +39,8 @@ import pytest
 from cases import smooth_path
 from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
-from quatspline import QuaternionBSpline, _compiled
+from quatspline import QuaternionBSpline
+from quatspline.fit import compiled
 
 N_DATA = 1000  # data rotations of the curve evaluated
 N_QUERY = [10**3, 10**4, 10**5, 10**6]
@@ -69,7 +70,7 @@ def queries(data):
 def orientation(data):
     """Evaluation callables ``f(tq)`` of each method, fitted to the same data."""
     quaternion = pytest.importorskip("quaternion")  # numpy-quaternion (study extra)
-    from quatspline.study.peers import continuous_signs
+    from quatspline.study.studies.peers import continuous_signs
 
     t, r = data
     ours = QuaternionBSpline(t, r, solver="newton")
@@ -143,8 +144,8 @@ def _fitter(method, t, r):
 @pytest.mark.parametrize("method,n", FIT_CASES)
 def test_fit(benchmark, monkeypatch, method, n):
     if method.endswith(NUMPY):
-        monkeypatch.setenv(_compiled.ENV, "0")
-    elif method != REFERENCE and not _compiled.enabled():
+        monkeypatch.setenv(compiled.ENV, "0")
+    elif method != REFERENCE and not compiled.enabled():
         pytest.skip("numba not installed: the compiled solves are not available")
     t, r = smooth_path(n)
     fit = _fitter(method, t, r)

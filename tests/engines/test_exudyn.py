@@ -161,7 +161,7 @@ def test_reference_step_with_exudyn(tmp_path):
 
 
 def test_reference_step_without_exudyn(tmp_path, no_exudyn):
-    from quatspline.study.report import truth_check_section
+    from quatspline.study.report.markdown import truth_check_section
 
     out = _reference(tmp_path, "bmw_e90_front")
     table = pd.read_csv(out / "check.csv")
@@ -193,7 +193,7 @@ def test_failed_check_stops_the_collection(tmp_path):
 
 
 def test_report_section_states_the_agreement():
-    from quatspline.study.report import truth_check_section
+    from quatspline.study.report.markdown import truth_check_section
 
     rows = []
     for g, status, a in (("a", "passed", 2e-14), ("b", "skipped", np.nan)):

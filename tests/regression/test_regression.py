@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from quatspline.study.recording import read_orientations
+from quatspline.study.recordings.fit_case import read_orientations
 from quatspline.study.regression import TABLES, compare_png, compare_tables, config_mismatch
 
 pytestmark = pytest.mark.regression
@@ -175,7 +175,7 @@ def test_readme_copies_match_the_results(results, tmp_path):
     """docs/readme/ and README.md's claims table are the current results (rule readme)."""
     import yaml
 
-    from quatspline.study.report import claims_markdown
+    from quatspline.study.report.markdown import claims_markdown
 
     docs = REPO / "docs" / "readme"
     table = claims_markdown(pd.read_csv(results / "claims.csv"))

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from scipy.interpolate import BSpline
 
-from quatspline.basis import cumulative_basis, extend_knots, interpolation_weights
+from quatspline.basis.cumulative import cumulative_basis, extend_knots, interpolation_weights
 
 
 def _scipy_cumulative(knots, x, n):

@@ -15,21 +15,22 @@ from cases import smooth_path
 from hypothesis import given
 from hypothesis import strategies as st
 
-from quatspline import ConvergenceError, QuaternionBSpline, _compiled
-from quatspline._fastfit import relative_angles
+from quatspline import ConvergenceError, QuaternionBSpline
+from quatspline.fit import compiled
+from quatspline.fit.interpolation_fast import relative_angles
 
 pytest.importorskip("numba")
 
-ENV = _compiled.ENV
+ENV = compiled.ENV
 BOUNDARIES = ["paper", "natural", "clamped", "not-a-knot"]
 # Controls of the two paths agree to this (rad): both converge to |f| <= 1e-14,
 # and the system is well conditioned for smooth data (condition ~10).
 SAME_CURVE = 1e-12
 
 
-def _fit(compiled, t, r, **kw):
+def _fit(use_compiled, t, r, **kw):
     with pytest.MonkeyPatch.context() as mp:
-        mp.setenv(ENV, "1" if compiled else "0")
+        mp.setenv(ENV, "1" if use_compiled else "0")
         return QuaternionBSpline(t, r, **kw)
 
 
@@ -44,9 +45,9 @@ def _clamped_rates(t, r):
 
 def test_switch(monkeypatch):
     monkeypatch.setenv(ENV, "0")
-    assert not _compiled.enabled()
+    assert not compiled.enabled()
     monkeypatch.setenv(ENV, "1")
-    assert _compiled.enabled()
+    assert compiled.enabled()
 
 
 @given(
@@ -84,7 +85,7 @@ def test_failed_compiled_newton_falls_back(monkeypatch):
     # (compiled status LINK_NEAR_PI); the numpy path reports it and the free-link
     # solver takes over. The compiled path must end with the same curve.
     t, r = smooth_path(8, seed=5, step=1.0, ratio=20)
-    kernels = _compiled.kernels()
+    kernels = compiled.kernels()
     statuses = []
     original = kernels.newton
 
@@ -104,9 +105,9 @@ def test_failed_compiled_newton_falls_back(monkeypatch):
 def test_fixed_point_errors_match(monkeypatch, seed, step, reason):
     t, r = smooth_path(10, seed=seed, step=step, ratio=5)
     errors = []
-    for compiled in (True, False):
+    for use_compiled in (True, False):
         with pytest.raises(ConvergenceError, match=reason) as info:
-            _fit(compiled, t, r, solver="fixed-point")
+            _fit(use_compiled, t, r, solver="fixed-point")
         errors.append(info.value)
     fast, ref = errors
     assert fast.iterations == ref.iterations
@@ -117,9 +118,9 @@ def test_fixed_point_errors_match(monkeypatch, seed, step, reason):
 def test_fixed_point_budget_error_matches(monkeypatch):
     t, r = smooth_path(20, seed=2, step=0.3)
     msgs = []
-    for compiled in (True, False):
+    for use_compiled in (True, False):
         with pytest.raises(ConvergenceError, match="did not reach") as info:
-            _fit(compiled, t, r, solver="fixed-point", max_iter=3)
+            _fit(use_compiled, t, r, solver="fixed-point", max_iter=3)
         msgs.append((info.value.iterations, str(info.value).split(";")[0]))
     assert msgs[0] == msgs[1]
 

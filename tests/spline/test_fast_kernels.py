@@ -5,18 +5,22 @@ import pytest
 from cases import smooth_path
 from scipy.spatial.transform import Rotation
 
-from quatspline import ConvergenceError, QuaternionBSpline, _fastfit, _quat, rotation_angle
-from quatspline.basis import cumulative_basis, extend_knots, interpolation_weights
-from quatspline.boundary import EndCondition
-from quatspline.solvers import (
-    _banded_system,
-    _banded_system_from_state,
-    _interpolation_blocks,
-    _residual_from_state,
-    _residual_vector,
+from quatspline import ConvergenceError, QuaternionBSpline, rotation_angle
+from quatspline.basis.cumulative import cumulative_basis, extend_knots, interpolation_weights
+from quatspline.fit import interpolation_fast
+from quatspline.fit.end_conditions import EndCondition
+from quatspline.fit.interpolation import interpolation_blocks as _interpolation_blocks
+from quatspline.fit.interpolation import (
     interpolation_residual,
     link_vectors,
 )
+from quatspline.fit.newton import (
+    _banded_system_from_state,
+    _residual_from_state,
+)
+from quatspline.fit.newton import banded_system as _banded_system
+from quatspline.fit.newton import residual_vector as _residual_vector
+from quatspline.rotations import quaternion
 
 
 @pytest.fixture(autouse=True)
@@ -38,14 +42,16 @@ def _controls(data, kind, seed):
     m = data.shape[0] + 2
     q = np.concatenate([data[:1], data, data[-1:]])
     if kind == "perturbed":  # residuals of order 0.05 rad
-        q = _quat.mul(q, _quat.exp(0.05 * rng.normal(size=(m, 3))))
+        q = quaternion.mul(q, quaternion.exp(0.05 * rng.normal(size=(m, 3))))
     elif kind == "tiny":  # residuals on the series branches
-        q = _quat.mul(q, _quat.exp(1e-5 * rng.normal(size=(m, 3))))
+        q = quaternion.mul(q, quaternion.exp(1e-5 * rng.normal(size=(m, 3))))
     elif kind == "large":  # links up to about 2.5 rad
-        q = _quat.exp(np.cumsum(0.8 * rng.normal(size=(m, 3)), axis=0))
+        q = quaternion.exp(np.cumsum(0.8 * rng.normal(size=(m, 3)), axis=0))
     elif kind == "mixed":  # every other link below the series threshold, one exactly zero
         q = np.repeat(q[::2], 2, axis=0)[:m]
-        q[1::2] = _quat.mul(q[1::2], _quat.exp(1e-5 * rng.normal(size=(q[1::2].shape[0], 3))))
+        q[1::2] = quaternion.mul(
+            q[1::2], quaternion.exp(1e-5 * rng.normal(size=(q[1::2].shape[0], 3)))
+        )
         q[3] = q[2]
     # Random signs: the kernels must not depend on the sign of a quaternion.
     return q * rng.choice([-1.0, 1.0], size=(m, 1))
@@ -58,18 +64,18 @@ KINDS = ["perturbed", "tiny", "large", "mixed"]
 def test_state_links_and_residual_match_reference(kind):
     t, data, coeffs, a, b = _problem(30, 2, 0.3)
     q = _controls(data, kind, 1)
-    state = _fastfit.Interpolation(data, a, b).state(q.T)
+    state = interpolation_fast.Interpolation(data, a, b).state(q.T)
     np.testing.assert_allclose(np.array(state.links).T, link_vectors(q), rtol=0, atol=2e-15)
     ref = interpolation_residual(q, data, a, b)
     np.testing.assert_allclose(np.array(state.residual).T, ref, rtol=0, atol=2e-15)
-    np.testing.assert_allclose(state.link_t2, _quat.dot3(*(2 * [link_vectors(q)])), rtol=1e-14)
+    np.testing.assert_allclose(state.link_t2, quaternion.dot3(*(2 * [link_vectors(q)])), rtol=1e-14)
 
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_jacobian_blocks_match_reference(kind):
     t, data, coeffs, a, b = _problem(30, 3, 0.3)
     q = _controls(data, kind, 2)
-    state = _fastfit.Interpolation(data, a, b).state(q.T)
+    state = interpolation_fast.Interpolation(data, a, b).state(q.T)
     fast = np.array(state.blocks())  # [j, k, c, i]
     ref = _interpolation_blocks(q, data, a, b, interpolation_residual(q, data, a, b))
     np.testing.assert_allclose(np.moveaxis(fast, 3, 1), ref, rtol=0, atol=1e-13)
@@ -95,8 +101,8 @@ def _end_conditions(boundary, w0, w1, q, coeffs, h):
 @pytest.mark.parametrize("boundary,w0,w1", NEWTON_CASES)
 def test_end_rows_match_reference(boundary, w0, w1, kind):
     # Both ends in one pass (_endrows) against the reference residual and complex step.
-    from quatspline._endrows import EndRows
-    from quatspline.solvers import _end_rows
+    from quatspline.fit.end_conditions import EndRows
+    from quatspline.fit.end_conditions import jacobian_rows as _end_rows
 
     t, data, coeffs, a, b = _problem(12, 6, 0.25)
     q = _controls(data, kind, 7)
@@ -124,7 +130,7 @@ def test_banded_system_and_residual_vector_match_reference(boundary, w0, w1):
     h = np.diff(t)
     q = _controls(data, "perturbed", 3)
     start, end = _end_conditions(boundary, w0, w1, q, coeffs, h)
-    state = _fastfit.Interpolation(data, a, b).state(q.T)
+    state = interpolation_fast.Interpolation(data, a, b).state(q.T)
     f = _residual_vector(q, data, a, b, start, end)
     np.testing.assert_allclose(_residual_from_state(state, start, end), f, rtol=0, atol=2e-15)
     ref, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
@@ -137,7 +143,7 @@ def test_banded_system_and_residual_vector_match_reference(boundary, w0, w1):
 
 def test_fortran_ordered_band_gets_the_same_entries():
     t, data, coeffs, a, b = _problem(20, 5, 0.2)
-    state = _fastfit.Interpolation(data, a, b).state(_controls(data, "perturbed", 4).T)
+    state = interpolation_fast.Interpolation(data, a, b).state(_controls(data, "perturbed", 4).T)
     c_order = np.zeros((16, 3 * 22))
     f_order = np.zeros((16, 3 * 22), order="F")
     state.write_blocks(c_order, 5)
@@ -152,8 +158,10 @@ def test_step_controls_matches_reference(scale):
     dx = rng.normal(size=(40, 3))
     dx[:5] *= 1e-6  # series branch
     dx[5] = 0.0
-    fast = _fastfit.step_controls(np.ascontiguousarray(q.T), dx, scale).T
-    np.testing.assert_allclose(fast, _quat.mul(q, _quat.exp(dx, scale)), rtol=0, atol=1e-15)
+    fast = interpolation_fast.step_controls(np.ascontiguousarray(q.T), dx, scale).T
+    np.testing.assert_allclose(
+        fast, quaternion.mul(q, quaternion.exp(dx, scale)), rtol=0, atol=1e-15
+    )
 
 
 def test_newton_history_matches_a_reference_newton_step():
@@ -168,13 +176,13 @@ def test_newton_history_matches_a_reference_newton_step():
     h = np.diff(t)
     coeffs = cumulative_basis(extend_knots(t))
     a, b = interpolation_weights(coeffs)
-    d0 = _quat.log(_quat.mul(_quat.conj(data[0]), data[1]))
-    d1 = _quat.log(_quat.mul(_quat.conj(data[-2]), data[-1]))
+    d0 = quaternion.log(quaternion.mul(quaternion.conj(data[0]), data[1]))
+    d1 = quaternion.log(quaternion.mul(quaternion.conj(data[-2]), data[-1]))
     q0 = np.concatenate(
         [
-            _quat.mul(data[0], _quat.exp(d0, -1.0))[None],
+            quaternion.mul(data[0], quaternion.exp(d0, -1.0))[None],
             data,
-            _quat.mul(data[-1], _quat.exp(d1))[None],
+            quaternion.mul(data[-1], quaternion.exp(d1))[None],
         ]
     )
     start = EndCondition("paper", "start", coeffs, h, q0[0])
@@ -182,7 +190,7 @@ def test_newton_history_matches_a_reference_newton_step():
     f = _residual_vector(q0, data, a, b, start, end)
     ab, band = _banded_system(q0, data, a, b, start, end, f[3:-3].reshape(-1, 3))
     dx = solve_banded((band, band), ab[band:], -f)
-    q1 = _quat.mul(q0, _quat.exp(dx.reshape(-1, 3)))
+    q1 = quaternion.mul(q0, quaternion.exp(dx.reshape(-1, 3)))
     f1 = _residual_vector(q1, data, a, b, start, end)
 
     # History: the largest equation residual (3-vector norm, rad; paper ends are angles).
@@ -194,7 +202,7 @@ def test_newton_history_matches_a_reference_newton_step():
 
 
 def test_sin_cos_from_one_tangent():
-    from quatspline._fasteval import _sin_cos
+    from quatspline.basis.segment_table import _sin_cos
 
     y = np.linspace(-np.pi / 2, np.pi / 2, 100_001)
     s, c = _sin_cos(y)
@@ -214,7 +222,10 @@ def test_fast_evaluation_matches_reference_kernel_on_odd_controls(kind):
         ref = np.empty((tq.size, 4 if order == 0 else 3))
         s._evaluate_generic(tq, order, "body", ref)
         if order == 0:  # rounding of two formulations, links up to about 2.5 rad
-            assert np.max(rotation_angle(_quat.mul(_quat.conj(s(tq).as_quat()), ref))) < 4e-15
+            assert (
+                np.max(rotation_angle(quaternion.mul(quaternion.conj(s(tq).as_quat()), ref)))
+                < 4e-15
+            )
         else:
             np.testing.assert_allclose(s(tq, 1), ref, rtol=0, atol=1e-14)
 
@@ -222,7 +233,7 @@ def test_fast_evaluation_matches_reference_kernel_on_odd_controls(kind):
 def test_segment_table_from_controls_equals_the_general_constructor():
     from numpy.lib.stride_tricks import sliding_window_view
 
-    from quatspline._fasteval import SegmentTable
+    from quatspline.basis.segment_table import SegmentTable
 
     t, r = smooth_path(20, seed=10)
     s = QuaternionBSpline(t, r, solver="newton")
@@ -247,7 +258,7 @@ def test_rows_without_left_jr_inv_give_the_same_newton_step(boundary, w0, w1):
     f = _residual_vector(q, data, a, b, start, end)
     ref, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
     dx_ref = dgbsv(band, band, ref, -f)[2]
-    state = _fastfit.Interpolation(data, a, b).state(q.T)
+    state = interpolation_fast.Interpolation(data, a, b).state(q.T)
     scaled, _ = _banded_system_from_state(state, start, end, left_jr_inv=False)
     dx = dgbsv(band, band, scaled, -f)[2]
     assert np.max(np.abs(f[3:-3])) > 1e-2  # far from the solution: J_r(r_i) is not I
@@ -268,8 +279,8 @@ def test_eliminated_end_rows_give_the_same_newton_step(boundary, w0, w1, n):
     # clamped) or 14 (not-a-knot).
     from scipy.linalg.lapack import dgbsv
 
-    from quatspline._endrows import EndRows
-    from quatspline.solvers import eliminated_rows
+    from quatspline.fit.end_conditions import EndRows
+    from quatspline.fit.newton import eliminated_rows
 
     t, data, coeffs, a, b = _problem(n, 15, 0.25)
     q = _controls(data, "perturbed", 16)
@@ -278,7 +289,7 @@ def test_eliminated_end_rows_give_the_same_newton_step(boundary, w0, w1, n):
     f = _residual_vector(q, data, a, b, start, end)
     ref, band = _banded_system(q, data, a, b, start, end, f[3:-3].reshape(-1, 3))
     dx_ref = dgbsv(band, band, ref, -f)[2]
-    state = _fastfit.Interpolation(data, a, b).state(q.T)
+    state = interpolation_fast.Interpolation(data, a, b).state(q.T)
     ends = EndRows(start, end).evaluate(q)
     for left in (True, False):
         ab, band_e, transform = _banded_system_from_state(
@@ -292,7 +303,7 @@ def test_eliminated_end_rows_give_the_same_newton_step(boundary, w0, w1, n):
 def test_singular_reducing_block_falls_back_to_free_links(monkeypatch):
     # A singular block in the end-row reduction is a ConvergenceError of the
     # shortest-arc Newton (not a LinAlgError): the free-link Newton takes over.
-    from quatspline import solvers
+    from quatspline.fit import newton as solvers
 
     t, r = smooth_path(12, seed=3, step=0.2)
     ref = QuaternionBSpline(t, r, boundary="natural")
@@ -307,7 +318,7 @@ def test_singular_reducing_block_falls_back_to_free_links(monkeypatch):
     s = QuaternionBSpline(t, r, boundary="natural")
     assert s.residual < 1e-12
     tq = np.linspace(t[0], t[-1], 40)
-    angle = rotation_angle(_quat.mul(_quat.conj(s(tq).as_quat()), ref(tq).as_quat()))
+    angle = rotation_angle(quaternion.mul(quaternion.conj(s(tq).as_quat()), ref(tq).as_quat()))
     assert np.max(angle) < 1e-10
 
 

@@ -4,8 +4,9 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.spatial.transform import Rotation
 
-from quatspline import _quat, rotation_angle
-from quatspline._so3poly import LinkFunctions
+from quatspline import rotation_angle
+from quatspline.rotations import quaternion
+from quatspline.rotations.so3_functions import LinkFunctions
 
 vec = arrays(np.float64, 3, elements=st.floats(-3.0, 3.0))
 
@@ -14,29 +15,31 @@ vec = arrays(np.float64, 3, elements=st.floats(-3.0, 3.0))
 def test_exp_matches_scipy_and_log_inverts_it(v):
     if np.linalg.norm(v) >= np.pi - 1e-6:
         v = v / np.linalg.norm(v) * 3.0
-    q = _quat.exp(v)
+    q = quaternion.exp(v)
     ref = Rotation.from_rotvec(v).as_quat()
     assert min(np.abs(q - ref).max(), np.abs(q + ref).max()) < 1e-15
-    np.testing.assert_allclose(_quat.log(q), v, atol=2e-15)
-    np.testing.assert_allclose(_quat.log(-q), v, atol=2e-15)  # shortest arc
+    np.testing.assert_allclose(quaternion.log(q), v, atol=2e-15)
+    np.testing.assert_allclose(quaternion.log(-q), v, atol=2e-15)  # shortest arc
 
 
 def test_small_angle_series_are_continuous_with_closed_forms():
     # Either side of the series threshold the results agree to rounding.
     for t2 in (0.999e-6, 1.001e-6):
         v = np.array([np.sqrt(t2), 0.0, 0.0])
-        assert abs(_quat.exp(v)[0] - np.sin(v[0] / 2)) < 1e-17
-        assert abs(_quat.log(_quat.exp(v))[0] - v[0]) < 1e-18
+        assert abs(quaternion.exp(v)[0] - np.sin(v[0] / 2)) < 1e-17
+        assert abs(quaternion.log(quaternion.exp(v))[0] - v[0]) < 1e-18
 
 
 @given(vec, vec)
 def test_mul_rotate_and_matrix_match_scipy(a, b):
     qa, qb = Rotation.from_rotvec(a), Rotation.from_rotvec(b)
-    prod = _quat.mul(qa.as_quat(), qb.as_quat())
-    assert rotation_angle(_quat.mul(_quat.conj(prod), (qa * qb).as_quat())) < 1e-15
-    np.testing.assert_allclose(_quat.rotate(qa.as_quat(), b), qa.apply(b), atol=1e-14)
-    np.testing.assert_allclose(_quat.rotate_inv(qa.as_quat(), b), qa.inv().apply(b), atol=1e-14)
-    np.testing.assert_allclose(_quat.as_matrix(qa.as_quat()), qa.as_matrix(), atol=1e-15)
+    prod = quaternion.mul(qa.as_quat(), qb.as_quat())
+    assert rotation_angle(quaternion.mul(quaternion.conj(prod), (qa * qb).as_quat())) < 1e-15
+    np.testing.assert_allclose(quaternion.rotate(qa.as_quat(), b), qa.apply(b), atol=1e-14)
+    np.testing.assert_allclose(
+        quaternion.rotate_inv(qa.as_quat(), b), qa.inv().apply(b), atol=1e-14
+    )
+    np.testing.assert_allclose(quaternion.as_matrix(qa.as_quat()), qa.as_matrix(), atol=1e-15)
 
 
 def test_right_jacobians_against_complex_step():
@@ -48,11 +51,13 @@ def test_right_jacobians_against_complex_step():
         for k in range(3):
             d = np.zeros(3, complex)
             d[k] = 1j * h
-            rel = _quat.mul(_quat.conj(_quat.exp(phi)).astype(complex), _quat.exp(phi + d))
-            cols.append(np.imag(_quat.log(rel)) / h)
+            rel = quaternion.mul(
+                quaternion.conj(quaternion.exp(phi)).astype(complex), quaternion.exp(phi + d)
+            )
+            cols.append(np.imag(quaternion.log(rel)) / h)
         jr = np.array(cols).T
-        np.testing.assert_allclose(_quat.right_jacobian(phi), jr, atol=1e-14)
-        np.testing.assert_allclose(_quat.right_jacobian_inv(phi) @ jr, np.eye(3), atol=1e-13)
+        np.testing.assert_allclose(quaternion.right_jacobian(phi), jr, atol=1e-14)
+        np.testing.assert_allclose(quaternion.right_jacobian_inv(phi) @ jr, np.eye(3), atol=1e-13)
 
 
 @given(vec, st.floats(0.0, 1.0))
@@ -64,10 +69,10 @@ def test_link_polynomials_match_dense_matrices(v, s):
     rot = Rotation.from_rotvec(s * v).as_matrix()
     np.testing.assert_allclose(f.matrix((np.ones(1), a, b))[0], rot, atol=1e-14)
     jr = f.matrix((np.array([s]), -b, c))[0]
-    np.testing.assert_allclose(jr, s * _quat.right_jacobian(s * v), atol=1e-14)
+    np.testing.assert_allclose(jr, s * quaternion.right_jacobian(s * v), atol=1e-14)
     a1, b1, _ = f.coefficients(1.0)
     np.testing.assert_allclose(
-        f.matrix(f.jr_inv(a1, b1))[0], _quat.right_jacobian_inv(v), atol=1e-12
+        f.matrix(f.jr_inv(a1, b1))[0], quaternion.right_jacobian_inv(v), atol=1e-12
     )
     prod = f.matrix(f.mul((np.ones(1), a, b), f.jr_inv(a1, b1)))[0]
-    np.testing.assert_allclose(prod, rot @ _quat.right_jacobian_inv(v), atol=1e-12)
+    np.testing.assert_allclose(prod, rot @ quaternion.right_jacobian_inv(v), atol=1e-12)

@@ -6,8 +6,9 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from quatspline import ConvergenceError, QuaternionBSpline, angle_between
-from quatspline._fasteval import SegmentTable
-from quatspline.solvers import _banded_system, _residual_vector
+from quatspline.basis.segment_table import SegmentTable
+from quatspline.fit.newton import banded_system as _banded_system
+from quatspline.fit.newton import residual_vector as _residual_vector
 
 NEWTON_CASES = [
     ("paper", {}),
@@ -241,9 +242,9 @@ def test_newton_jacobian_matches_complex_step_at_the_solution(path):
     for boundary, kw in NEWTON_CASES:
         s = QuaternionBSpline(t[:8], r[:8], solver="newton", boundary=boundary, **kw)
         q = s._controls
-        from quatspline import _quat
-        from quatspline.basis import interpolation_weights
-        from quatspline.boundary import EndCondition
+        from quatspline.basis.cumulative import interpolation_weights
+        from quatspline.fit.end_conditions import EndCondition
+        from quatspline.rotations import quaternion
 
         a, b = interpolation_weights(s._coeffs)
         if boundary == "paper":
@@ -268,8 +269,8 @@ def test_newton_jacobian_matches_complex_step_at_the_solution(path):
         for j in range(3 * m):
             e = np.zeros((m, 3))
             e.flat[j] = h
-            fp = _residual_vector(_quat.mul(q, _quat.exp(e)), data, a, b, start, end)
-            fm = _residual_vector(_quat.mul(q, _quat.exp(-e)), data, a, b, start, end)
+            fp = _residual_vector(quaternion.mul(q, quaternion.exp(e)), data, a, b, start, end)
+            fm = _residual_vector(quaternion.mul(q, quaternion.exp(-e)), data, a, b, start, end)
             ref[:, j] = (fp - fm) / (2 * h)
         np.testing.assert_allclose(dense, ref, atol=1e-7, err_msg=boundary)
 
@@ -326,7 +327,7 @@ def test_property_newton_boundaries_on_random_data(n, seed, boundary):
 def test_fixed_point_budget_follows_the_measured_contraction():
     # Alternating spacings with ratio 120: eq. (14) contracts by ~0.975 per sweep
     # and needs more than the first 1000 sweeps; the adaptive budget lets it finish.
-    from quatspline.study.robustness import synthetic_path
+    from quatspline.study.studies.robustness import synthetic_path
 
     t, r = synthetic_path(12, np.radians(1.0), 120.0, 0)
     s = QuaternionBSpline(t, r, solver="fixed-point")

@@ -3,8 +3,10 @@ from cases import smooth_path
 from hypothesis import given
 from hypothesis import strategies as st
 
-from quatspline import _quat, _sweep
-from quatspline.basis import cumulative_basis, extend_knots, interpolation_weights
+from quatspline.basis.cumulative import cumulative_basis, extend_knots, interpolation_weights
+from quatspline.fit import fixed_point as _sweep
+from quatspline.rotations import quaternion
+from quatspline.rotations import quaternion_floats as qf
 
 
 def _reference_sweep(q, data, a, b):
@@ -12,9 +14,11 @@ def _reference_sweep(q, data, a, b):
     q = q.copy()
     for i in range(data.shape[0]):
         c = i + 1
-        step = _quat.log(_quat.mul(_quat.conj(q[c]), q[c + 1]))
-        x = _quat.mul(_quat.mul(_quat.conj(q[c - 1]), data[i]), _quat.exp(step, -b[i]))
-        q[c] = _quat.mul(q[c - 1], _quat.exp(_quat.log(x), 1.0 / a[i]))
+        step = quaternion.log(quaternion.mul(quaternion.conj(q[c]), q[c + 1]))
+        x = quaternion.mul(
+            quaternion.mul(quaternion.conj(q[c - 1]), data[i]), quaternion.exp(step, -b[i])
+        )
+        q[c] = quaternion.mul(q[c - 1], quaternion.exp(quaternion.log(x), 1.0 / a[i]))
     return q
 
 
@@ -35,9 +39,9 @@ def _helper_sweep(q, data, a, b):
     # The sweep by _sweep's helper functions, one call per operation.
     for i in range(len(data)):
         c = i + 1
-        step = _sweep._log(_sweep._mul(_sweep._conj(q[c]), q[c + 1]))
-        x = _sweep._mul(_sweep._mul(_sweep._conj(q[c - 1]), data[i]), _sweep._exp(step, -b[i]))
-        q[c] = _sweep._mul(q[c - 1], _sweep._exp(_sweep._log(x), 1.0 / a[i]))
+        step = qf.log(qf.mul(qf.conj(q[c]), q[c + 1]))
+        x = qf.mul(qf.mul(qf.conj(q[c - 1]), data[i]), qf.exp(step, -b[i]))
+        q[c] = qf.mul(q[c - 1], qf.exp(qf.log(x), 1.0 / a[i]))
 
 
 @given(n=st.integers(3, 25), seed=st.integers(0, 1000), step=st.floats(1e-5, 0.5))

@@ -3,7 +3,7 @@
 import numpy as np
 from rerun.chunk import RrdReader
 
-from quatspline.study.recording import TIMELINE
+from quatspline.study.recordings.fit_case import TIMELINE
 
 
 def entity_batches(path):

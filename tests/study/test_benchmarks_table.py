@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from quatspline.study.benchmarks import COLUMNS, benchmarks_table, figure_benchmarks
+from quatspline.study.studies.benchmarks import COLUMNS, benchmarks_table, figure_benchmarks
 
 
 def _bench(kind, method, n, median, minimum, rounds, extra=True):

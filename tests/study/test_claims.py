@@ -3,8 +3,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from quatspline.study.claims import Evidence, evaluate_claims, interval_maxima, verdict
-from quatspline.study.report import markdown_table
+from quatspline.study.report.claims import Evidence, evaluate_claims, interval_maxima, verdict
+from quatspline.study.report.markdown import markdown_table
 
 PM = {"variant": "nonuniform", "boundary": "paper", "solver": "fixed-point"}
 

@@ -8,14 +8,14 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from quatspline import angle_between
-from quatspline.study.convergence import (
+from quatspline.study.studies.convergence import (
     ORDER_COLUMNS,
     TABLE_COLUMNS,
     convergence_orders,
     convergence_table,
     figure_convergence,
 )
-from quatspline.study.methods import fit_method
+from quatspline.study.studies.methods import fit_method
 from quatspline.suspension import DoubleWishbone, load_geometry
 
 CONFIG = Path(__file__).resolve().parents[2] / "configs" / "suspension" / "hmmwv_front.yaml"

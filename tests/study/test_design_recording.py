@@ -6,7 +6,7 @@ import pytest
 from rrd_readback import blueprint_fields, entity_batches, timed
 from test_time_panel import assert_time_panel_holds_cursor
 
-from quatspline.study.design_recording import TIMELINE, write_design_recording
+from quatspline.study.recordings.design import TIMELINE, write_design_recording
 
 DESIGNS = [
     ("constant-angle", "paper", 1e-6, np.linspace(-80.0, 80.0, 9)),

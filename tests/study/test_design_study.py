@@ -7,15 +7,15 @@ import pandas as pd
 import pytest
 
 from quatspline.cli import main
-from quatspline.study.design import (
+from quatspline.study.figures.design import figure_errors, figure_points_vs_tolerance
+from quatspline.study.report.markdown import design_section
+from quatspline.study.studies.design import (
     ERROR_COLUMNS,
     RESULT_COLUMNS,
     TABLE_COLUMNS,
     design_study,
     factor_table,
 )
-from quatspline.study.design_figures import figure_errors, figure_points_vs_tolerance
-from quatspline.study.report import design_section
 from quatspline.suspension import datapoints_table
 
 REPO = Path(__file__).resolve().parents[2]

@@ -3,7 +3,7 @@ import base64
 import pandas as pd
 from docutils.core import publish_parts
 
-from quatspline.study.html import landing_rst, table_html, table_page
+from quatspline.study.report.html import landing_rst, table_html, table_page
 
 
 def _claims(tmp_path):

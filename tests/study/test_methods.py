@@ -5,8 +5,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from quatspline import QuaternionBSpline
-from quatspline.study.methods import METHODS, fit_method
-from quatspline.study.peers import PEER_BOUNDARIES, PEERS
+from quatspline.study.studies.methods import METHODS, fit_method
+from quatspline.study.studies.peers import PEER_BOUNDARIES, PEERS
 
 
 @pytest.fixture(scope="module")

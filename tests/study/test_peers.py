@@ -6,7 +6,7 @@ import quaternion
 from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
 from quatspline import angle_between
-from quatspline.study.peers import (
+from quatspline.study.studies.peers import (
     PEER_BOUNDARIES,
     PEERS,
     Interpolant,

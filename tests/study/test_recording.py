@@ -12,7 +12,7 @@ from rrd_readback import timed as _timed
 from scipy.spatial.transform import Rotation
 from test_time_panel import assert_time_panel_holds_cursor
 
-from quatspline.study.recording import (
+from quatspline.study.recordings.fit_case import (
     TIMELINE,
     magnification,
     read_orientations,

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from quatspline.metrics import angle_between, successive_angles
-from quatspline.study.robustness import (
+from quatspline.study.studies.robustness import (
     CURVE_TOL,
     STATUSES,
     TABLE_COLUMNS,

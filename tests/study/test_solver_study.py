@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from quatspline.study.robustness import solve_case, synthetic_path
-from quatspline.study.solver_study import contraction_factor
+from quatspline.study.studies.robustness import solve_case, synthetic_path
+from quatspline.study.studies.solver_study import contraction_factor
 
 
 @pytest.mark.parametrize("rho", [0.1, 0.475, 0.9, 0.999])

@@ -4,7 +4,7 @@ import pytest
 import rerun as rr
 from rrd_readback import blueprint_fields
 
-from quatspline.study.time_panel import FPS, start_um, time_panel
+from quatspline.study.recordings.time_panel import FPS, start_um, time_panel
 
 _PLAYING = 2  # rerun.blueprint.components.PlayState.Playing
 _LOOP_SELECTION = 2  # rerun.blueprint.components.LoopMode.Selection

@@ -2,7 +2,7 @@ from pathlib import Path
 
 import pytest
 
-from quatspline.study.plotting import write_csv
+from quatspline.study.csv_output import write_csv
 from quatspline.suspension import (
     DoubleWishbone,
     constant_angle_travel,

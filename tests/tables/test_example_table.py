@@ -1,6 +1,6 @@
 from conftest import REPO
 
-from quatspline.study.example_table import EXAMPLE, example_travel, write_example
+from quatspline.study.studies.example_table import EXAMPLE, example_travel, write_example
 from quatspline.suspension import constant_angle_travel
 
 

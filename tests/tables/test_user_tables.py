@@ -7,9 +7,9 @@ from conftest import REPO
 
 from quatspline.accuracy import measure_error
 from quatspline.pose import PoseSpline
-from quatspline.study.case import run_case
-from quatspline.study.user_tables import user_table, user_table_figures
-from quatspline.study.variants import variant_grid
+from quatspline.study.studies.case import run_case
+from quatspline.study.studies.user_tables import user_table, user_table_figures
+from quatspline.study.studies.variants import variant_grid
 from quatspline.suspension import datapoints_table, truth_table, uniform_travel
 from quatspline.tables import Table
 

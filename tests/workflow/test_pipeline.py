@@ -8,9 +8,9 @@ import pytest
 from conftest import REPO, SMALL, make_workdir, snakemake
 
 from quatspline import QuaternionBSpline, angle_between
-from quatspline.study.errors import mean_spacing_angle
-from quatspline.study.recording import read_orientations
-from quatspline.study.variants import rotations_of
+from quatspline.study.recordings.fit_case import read_orientations
+from quatspline.study.studies.error_measure import mean_spacing_angle
+from quatspline.study.studies.variants import rotations_of
 
 pytestmark = pytest.mark.pipeline
 

@@ -165,7 +165,7 @@ def test_readme_command(clone, cmd):
 def test_readme_claims_table_is_the_committed_copy():
     # The README's table between its markers is docs/readme/claims.md (rule readme writes
     # both; the regression tests check that they are the current results).
-    from quatspline.study.report import readme_block
+    from quatspline.study.report.markdown import readme_block
 
     text = README.read_text(encoding="utf-8")
     table = (REPO / "docs" / "readme" / "claims.md").read_text(encoding="utf-8").rstrip("\n")

@@ -1,7 +1,9 @@
 # Shared names and helpers of the workflow (no rules here).
+import re
 from pathlib import Path
 
 from quatspline.study.config import geometry_label, geometry_path
+from quatspline.study.sources import step_sources
 
 # `--config run=NAME` writes to results/NAME/ and logs/NAME/, beside the full grid's results/.
 RUN = str(config.get("run") or "")
@@ -31,15 +33,31 @@ wildcard_constraints:
 
 
 def lib(*patterns):
-    """Library sources a rule depends on (a code change reruns what it affects)."""
+    """Library sources matching glob patterns, for a rule that runs no step (the benchmarks)."""
     files = set()
     for pattern in patterns:
-        files.update(str(p) for p in Path("src/quatspline").glob(pattern))
+        found = [str(p) for p in Path("src/quatspline").glob(pattern)]
+        if not found:
+            raise ValueError(f"lib({pattern!r}): no file of src/quatspline matches")
+        files.update(found)
     return sorted(files)
 
 
-CORE = ["__init__.py", "_*.py", "basis.py", "boundary.py", "solvers.py", "spline.py",
-        "metrics.py", "errors.py", "continuity.py", "spline_file.py"]
+def step_code(script):
+    """Library sources the step called by workflow/scripts/{script}.py runs, from its imports.
+
+    A code change reruns exactly the jobs that import the changed file
+    (quatspline.study.sources.step_sources).
+    """
+    text = (Path(workflow.basedir) / "workflow" / "scripts" / f"{script}.py").read_text()
+    steps = re.findall(r"^from quatspline\.study\.steps import (\w+)$", text, re.M)
+    if not steps:
+        raise ValueError(f"workflow/scripts/{script}.py calls no quatspline.study.steps function")
+    return sorted({f"src/quatspline/{p}" for step in steps for p in step_sources(step)})
+
+
+CORE = ["__init__.py", "errors.py", "metrics.py", "rotations/*.py", "basis/*.py", "fit/*.py",
+        "spline.py", "continuity.py", "spline_file.py"]
 
 
 def case_table(name):
@@ -147,9 +165,6 @@ TABLE_FIGURES = ["check", "solver_convergence"]
 TABLE_ERROR_FIGURES = ["fig3_error", "boundary_conditions", "knots"] + (
     ["peers"] if config["peers"] else []
 )
-TABLE_CODE = lib(*CORE, "tables.py", "pose.py", "accuracy.py", "study/user_tables.py",
-                 "study/case.py", "study/variants.py", "study/errors.py", "study/peers.py",
-                 "study/methods.py", "study/wheel_centre.py")
 
 
 def table_outputs():

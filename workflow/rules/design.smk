@@ -5,7 +5,7 @@
 rule design:
     input:
         geometry=lambda w: str(geometry_path(config, w.geometry)),
-        code=lib(*CORE, "design/*.py", "suspension/*.py", "study/design.py", "study/plotting.py"),
+        code=step_code("design"),
     output:
         results=f"{RESULTS}/design/{{geometry}}.csv",
         tables=f"{RESULTS}/design/{{geometry}}_tables.csv",
@@ -27,7 +27,7 @@ rule design_figures:
         results=[f"{RESULTS}/design/{g}.csv" for g in GEOMETRIES],
         errors=[f"{RESULTS}/design/{g}_errors.csv" for g in GEOMETRIES],
         tables=[f"{RESULTS}/design/{g}_tables.csv" for g in GEOMETRIES],
-        code=lib("study/design_figures.py", "study/plotting.py", "study/*.mplstyle"),
+        code=step_code("design_figures"),
     output:
         points=study_report(f"{RESULTS}/figures/design_points_vs_tolerance.png", "Table design",
                             "points needed per tolerance",

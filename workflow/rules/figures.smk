@@ -7,7 +7,7 @@ rule geometry_figures:
         errors=expand(f"{RESULTS}/fits/{{{{geometry}}}}/n{{n}}/errors.csv", n=NS),
         diagnostics=expand(f"{RESULTS}/fits/{{{{geometry}}}}/n{{n}}/diagnostics.csv", n=NS),
         summaries=expand(f"{RESULTS}/fits/{{{{geometry}}}}/n{{n}}/summary.csv", n=NS),
-        code=lib("study/figures.py", "study/plotting.py", "study/*.mplstyle", "study/steps.py"),
+        code=step_code("geometry_figures"),
     output:
         [
             figure_report(p, f) if e == "png" else p
@@ -50,7 +50,7 @@ rule geometries_figure:
     input:
         errors=[f"{RESULTS}/fits/{g}/n{PEER_N}/errors.csv" for g in GEOMETRIES],
         summary=f"{RESULTS}/summary.csv",
-        code=lib("study/figures.py", "study/plotting.py", "study/*.mplstyle"),
+        code=step_code("geometries_figure"),
     output:
         study_report(f"{RESULTS}/figures/geometries.png", "Across geometries",
                      "the paper's method on every geometry", "../report/geometries.rst"),
@@ -71,7 +71,7 @@ rule geometries_figure:
 rule corner_figure:
     input:
         geometry=lambda w: str(geometry_path(config, w.geometry)),
-        code=lib("study/corner.py", "study/plotting.py", "study/*.mplstyle"),
+        code=step_code("corner_figure"),
     output:
         figure_report(f"{RESULTS}/figures/{{geometry}}/corner.png", "corner"),
         f"{RESULTS}/figures/{{geometry}}/corner.pdf",

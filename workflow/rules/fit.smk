@@ -5,8 +5,7 @@ rule fit_case:
     input:
         truth=f"{RESULTS}/truth/{{geometry}}.csv",
         datapoints=lambda w: datapoints(w.geometry, ns=[int(w.n)]),
-        code=lib(*CORE, "study/case.py", "study/variants.py", "study/errors.py",
-                 "study/peers.py", "study/steps.py", "study/wheel_centre.py", "pose.py"),
+        code=step_code("fit_case"),
     output:
         **{name: case_table(name) for name in CASE_TABLES},
     params:
@@ -32,7 +31,8 @@ rule fit_case:
 
 rule summary:
     input:
-        [f"{RESULTS}/fits/{g}/n{n}/summary.csv" for g in GEOMETRIES for n in NS],
+        data=[f"{RESULTS}/fits/{g}/n{n}/summary.csv" for g in GEOMETRIES for n in NS],
+        code=step_code("summary"),
     output:
         f"{RESULTS}/summary.csv",
     log:

@@ -8,7 +8,7 @@ rule readme:
         claims="results/claims.csv",
         figure="results/figures/fig3_error.png",
         corner=f"results/figures/{PAPER_GEOMETRY}/corner.png",
-        code=lib("study/report.py"),
+        code=step_code("readme"),
     output:
         figure="docs/readme/fig3_error.png",
         claims="docs/readme/claims.md",

@@ -7,7 +7,7 @@ rule recording:
         curve=case_table("curve"),
         errors=case_table("errors"),
         datapoints=lambda w: f"{RESULTS}/datapoints/{w.geometry}/{paper_sampling()}_n{w.n}.csv",
-        code=lib("study/recording.py", "suspension/*.py"),
+        code=step_code("recording"),
     output:
         f"{RESULTS}/rerun/{{geometry}}_n{{n}}.rrd",
     params:
@@ -25,7 +25,7 @@ rule design_recording:
     input:
         tables=f"{RESULTS}/design/{{geometry}}_tables.csv",
         errors=f"{RESULTS}/design/{{geometry}}_errors.csv",
-        code=lib("study/design_recording.py"),
+        code=step_code("design_recording"),
     output:
         f"{RESULTS}/rerun/design/{{geometry}}.rrd",
     log:

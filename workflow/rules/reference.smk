@@ -4,7 +4,7 @@
 rule reference:
     input:
         geometry=lambda w: str(geometry_path(config, w.geometry)),
-        code=lib("suspension/*.py", "engines/*.py", "study/steps.py", "study/plotting.py"),
+        code=step_code("reference"),
     output:
         truth=f"{RESULTS}/truth/{{geometry}}.csv",
         truth_check=f"{RESULTS}/truth_check/{{geometry}}.csv",
@@ -30,7 +30,7 @@ rule reference:
 rule truth_check:
     input:
         checks=[f"{RESULTS}/truth_check/{g}.csv" for g in GEOMETRIES],
-        code=lib("engines/truth_check.py", "study/steps.py"),
+        code=step_code("truth_check"),
     output:
         f"{RESULTS}/truth_check.csv",
     log:

@@ -37,7 +37,7 @@ rule report:
         truth_check=f"{RESULTS}/truth_check.csv",
         design=[f"{RESULTS}/design/{g}.csv" for g in GEOMETRIES] if config.get("design") else [],
         tables=[f"{RESULTS}/tables.csv"] if TABLES else [],
-        code=lib("study/claims.py", "study/report.py", "study/steps.py", "study/design.py"),
+        code=step_code("report"),
     output:
         report=report(f"{RESULTS}/report.md", category="Tables", caption="../report/report.rst",
                       labels={"table": "The reproduction report (markdown, download)"}),
@@ -66,7 +66,7 @@ rule report_tables:
     # The tables as HTML pages: the report shows HTML inline, CSV only as a download.
     input:
         tables=[f"{RESULTS}/{t}.csv" for t in REPORT_TABLES],
-        code=lib("study/html.py"),
+        code=step_code("report_tables"),
     output:
         [
             report(f"{RESULTS}/report/tables/{t}.html", category="Tables",
@@ -90,7 +90,7 @@ rule report_landing:
                  if f != "peers" or config["peers"]],
         captions=[f"{workflow.basedir}/workflow/report/{f}.rst" for f in HEADLINE_FIGURES
                   if f != "peers" or config["peers"]],
-        code=lib("study/html.py", "study/report.py"),
+        code=step_code("report_landing"),
     output:
         f"{RESULTS}/report/landing.rst",
     params:

@@ -4,8 +4,7 @@
 rule convergence:
     input:
         geometry=str(geometry_path(config, config["convergence"]["geometry"])),
-        code=lib(*CORE, "study/convergence.py", "study/methods.py", "study/peers.py",
-                 "study/errors.py", "suspension/*.py"),
+        code=step_code("convergence"),
     output:
         table=f"{RESULTS}/convergence.csv",
         orders=f"{RESULTS}/convergence_orders.csv",
@@ -28,7 +27,7 @@ rule convergence:
 
 rule robustness:
     input:
-        code=lib(*CORE, "study/robustness.py", "study/solver_study.py"),
+        code=step_code("robustness"),
     output:
         table=f"{RESULTS}/robustness.csv",
         figure=study_report(f"{RESULTS}/figures/robustness.png", "Solver robustness",
@@ -49,7 +48,7 @@ rule solver_study:
     input:
         summary=f"{RESULTS}/summary.csv",
         diagnostics=[f"{RESULTS}/fits/{g}/n{n}/diagnostics.csv" for g in GEOMETRIES for n in NS],
-        code=lib("study/solver_study.py"),
+        code=step_code("solver_study"),
     output:
         f"{RESULTS}/solver_study.csv",
     params:
@@ -79,7 +78,8 @@ rule run_benchmarks:
 
 rule benchmarks:
     input:
-        f"{RESULTS}/benchmarks/benchmarks.json",
+        data=f"{RESULTS}/benchmarks/benchmarks.json",
+        code=step_code("benchmarks"),
     output:
         table=f"{RESULTS}/benchmarks.csv",
         figure=multiext(f"{RESULTS}/figures/benchmarks", ".png", ".pdf", ".csv"),

@@ -6,7 +6,7 @@ rule user_table:
     input:
         table=lambda w: TABLES[w.table]["csv"],
         truth=lambda w: TABLES[w.table].get("truth") or [],
-        code=TABLE_CODE,
+        code=step_code("user_table"),
     output:
         **{k: f"{RESULTS}/tables/{{table}}/{k}.csv" for k in TABLE_CASE_TABLES},
     params:
@@ -36,8 +36,7 @@ rule user_table_figures:
         table=lambda w: TABLES[w.table]["csv"],
         truth=lambda w: TABLES[w.table].get("truth") or [],
         diagnostics=f"{RESULTS}/tables/{{table}}/diagnostics.csv",
-        code=TABLE_CODE + lib("study/table_figures.py", "study/figures.py", "study/plotting.py",
-                              "study/*.mplstyle"),
+        code=step_code("user_table_figures"),
     output:
         [
             report(
@@ -67,8 +66,7 @@ rule user_table_error_figures:
     input:
         table=lambda w: TABLES[w.table]["csv"],
         errors=f"{RESULTS}/tables/{{table}}/errors.csv",
-        code=lib("study/user_tables.py", "study/figures.py", "study/plotting.py",
-                 "study/*.mplstyle"),
+        code=step_code("user_table_error_figures"),
     output:
         [f"{RESULTS}/figures/tables/{{table}}/{f}.{e}" for f in TABLE_ERROR_FIGURES
          for e in FIGURE_FILES],
@@ -87,7 +85,8 @@ rule user_table_error_figures:
 
 rule user_tables_check:
     input:
-        [f"{RESULTS}/tables/{t}/check.csv" for t in TABLES],
+        data=[f"{RESULTS}/tables/{t}/check.csv" for t in TABLES],
+        code=step_code("user_tables_check"),
     output:
         report(f"{RESULTS}/tables.csv", category="Tables", caption="../report/tables.rst"),
     log:

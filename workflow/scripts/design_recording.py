@@ -7,16 +7,11 @@ one ``.rrd`` output and the ``geometry`` wildcard; stderr goes to the rule's log
 import contextlib
 import sys
 
-import pandas as pd
-
-from quatspline.study.design_recording import write_design_recording
+from quatspline.study.steps import design_recording
 
 sm = snakemake  # noqa: F821
 log = open(sm.log[0], "w") if sm.log else contextlib.nullcontext(sys.stderr)
 with log as sys.stderr:
-    write_design_recording(
-        sm.output[0],
-        pd.read_csv(sm.input.tables),
-        pd.read_csv(sm.input.errors),
-        f"quatspline design {sm.wildcards.geometry}",
+    design_recording(
+        sm.input.tables, sm.input.errors, sm.output[0], f"quatspline design {sm.wildcards.geometry}"
     )

@@ -2,9 +2,8 @@
 
 import sys
 
-from quatspline.study.html import table_page
+from quatspline.study.steps import report_tables
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as sys.stderr:
-    for args in zip(sm.input.tables, sm.output, sm.params.titles, sm.params.intros, strict=True):
-        table_page(*args)
+    report_tables(sm.input.tables, sm.output, sm.params.titles, sm.params.intros)

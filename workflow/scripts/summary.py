@@ -6,4 +6,4 @@ from quatspline.study.steps import collect_summary
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as sys.stderr:
-    collect_summary(list(sm.input), sm.output[0])
+    collect_summary(list(sm.input.data), sm.output[0])

@@ -2,7 +2,7 @@
 
 import sys
 
-from quatspline.study.user_tables import user_table
+from quatspline.study.steps import user_table
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as sys.stderr:

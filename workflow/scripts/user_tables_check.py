@@ -2,8 +2,8 @@
 
 import sys
 
-from quatspline.study.user_tables import collect_checks
+from quatspline.study.steps import user_tables_check
 
 sm = snakemake  # noqa: F821
 with open(sm.log[0], "w") as sys.stderr:
-    collect_checks(list(sm.input), sm.output[0])
+    user_tables_check(list(sm.input.data), sm.output[0])

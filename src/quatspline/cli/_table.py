@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from quatspline.boundary import BOUNDARIES
 from quatspline.cli import CommandError
 from quatspline.errors import ConvergenceError
+from quatspline.fit.end_conditions import BOUNDARIES
 from quatspline.spline import SOLVERS
 
 __all__ = ["add_fit_options", "add_table_options", "fit_pose", "read_user_table"]

@@ -71,7 +71,7 @@ def _travels(args) -> np.ndarray:
 
 def evaluate_columns(pose, x, order: int, frame: str, time_column: str = "travel_mm"):
     """Header and columns of the output CSV (see the module docstring)."""
-    from quatspline._quat import continuous_signs
+    from quatspline.rotations.quaternion import continuous_signs
 
     header, cols = [time_column], [x]
     if order == 0:

@@ -12,11 +12,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from quatspline.boundary import BOUNDARIES
 from quatspline.design import placement
 from quatspline.design.certify import Certificate, certify_max_error
 from quatspline.design.search import ToleranceNotMet, smallest_n
 from quatspline.design.source import Source, check_tolerance
+from quatspline.fit.end_conditions import BOUNDARIES
 from quatspline.spline import QuaternionBSpline
 
 __all__ = [

@@ -295,7 +295,7 @@ def check_tables(config: dict, base: str | Path = ".") -> None:
     Names must be unique; each CSV (and truth) must load with its ``options``
     and the table must have the rows the error estimate needs.
     """
-    from quatspline.study.user_tables import load_entry
+    from quatspline.study.studies.user_tables import load_entry
 
     names = [t["name"] for t in config.get("tables") or []]
     dup = sorted({n for n in names if names.count(n) > 1})

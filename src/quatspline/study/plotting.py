@@ -19,7 +19,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-__all__ = ["STYLE", "style", "save_figure", "write_csv"]
+from quatspline.study.csv_output import write_csv  # noqa: E402
+
+__all__ = ["STYLE", "style", "save_figure"]
 
 STYLE = str(resources.files("quatspline.study") / "quatspline.mplstyle")
 
@@ -29,13 +31,6 @@ def style():
     """Matplotlib context with the project's style (and no user rc leaking in)."""
     with plt.style.context(["default", STYLE]):
         yield
-
-
-def write_csv(df: pd.DataFrame, path) -> None:
-    """Write a CSV deterministically: fixed float format, no index, LF line ends."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    df.to_csv(path, index=False, float_format="%.17g", lineterminator="\n")
 
 
 def save_figure(fig, stem, data: pd.DataFrame | None = None) -> list[Path]:

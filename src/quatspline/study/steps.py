@@ -2,8 +2,10 @@
 
 Each ``workflow/scripts/*.py`` is a thin wrapper that calls one of these with
 ``snakemake.input``/``output``/``params``; they can be run and tested without
-Snakemake. All tables are written with :func:`quatspline.study.plotting.write_csv`
-(17 significant digits, so a CSV round-trips doubles exactly).
+Snakemake. All tables are written with :func:`quatspline.study.csv_output.write_csv`
+(17 significant digits, so a CSV round-trips doubles exactly). One function per
+rule, each importing what it needs when called (a job loads only its own
+modules). Its length: this is the one door of the workflow scripts.
 """
 
 from __future__ import annotations
@@ -14,17 +16,35 @@ from pathlib import Path
 
 import pandas as pd
 
-from quatspline.study.case import SUMMARY_COLUMNS, run_case
-from quatspline.study.plotting import write_csv
-from quatspline.study.variants import variant_grid
+from quatspline.study.csv_output import write_csv
 
 __all__ = [
-    "reference",
-    "truth_check",
-    "collect_truth_check",
-    "fit_case",
+    "benchmark_tables",
     "collect_summary",
+    "collect_truth_check",
+    "convergence_study",
+    "corner_figure",
+    "design",
+    "design_figures",
+    "design_recording",
     "environment",
+    "fit_case",
+    "geometry_comparison",
+    "geometry_figures",
+    "readme",
+    "record_config",
+    "recording",
+    "reference",
+    "report",
+    "report_landing",
+    "report_tables",
+    "robustness_study",
+    "solver_study",
+    "truth_check",
+    "user_table",
+    "user_table_error_figures",
+    "user_table_figures",
+    "user_tables_check",
 ]
 
 
@@ -115,6 +135,9 @@ def fit_case(
     errors, controls, diagnostics`` and ``curve`` (the paper method's
     orientation at the truth samples, scalar-last) to paths.
     """
+    from quatspline.study.studies.case import run_case
+    from quatspline.study.studies.variants import variant_grid
+
     truth = pd.read_csv(truth_csv)
     datapoints = {s: pd.read_csv(p) for s, p in datapoint_csvs.items()}
     specs = variant_grid(grid["variants"], grid["boundaries"], grid["solvers"], grid["peers"])
@@ -136,6 +159,8 @@ def fit_case(
 
 def collect_summary(case_summaries, out_csv):
     """Concatenate the per-case summaries in a fixed order into ``results/summary.csv``."""
+    from quatspline.study.studies.case import SUMMARY_COLUMNS
+
     df = pd.concat([pd.read_csv(p) for p in case_summaries], ignore_index=True)
     df = df.reindex(columns=SUMMARY_COLUMNS)
     write_csv(df, out_csv)
@@ -170,11 +195,11 @@ def environment(out_json):
             versions[name] = __import__(mod).__version__
         except ImportError:
             versions[name] = None
-    from quatspline import _compiled
+    from quatspline.fit import compiled
     from quatspline.suspension import EXTENDED
 
     versions["suspension_extended_precision"] = bool(EXTENDED)
-    versions["compiled_solves"] = _compiled.enabled()  # numba (quatspline._compiled)
+    versions["compiled_solves"] = compiled.enabled()  # numba (quatspline.fit.compiled)
     Path(out_json).parent.mkdir(parents=True, exist_ok=True)
     Path(out_json).write_text(json.dumps(versions, indent=2, sort_keys=True) + "\n")
 
@@ -195,7 +220,7 @@ def geometry_figures(
     ``datapoint_csvs`` maps ``(sampling, n)`` -> path; ``error_csvs``,
     ``diagnostic_csvs``, ``summary_csvs`` map n -> path.
     """
-    from quatspline.study import figures
+    from quatspline.study.figures import case_figures
 
     out = Path(out_dir)
     dps = {k: pd.read_csv(p) for k, p in datapoint_csvs.items()}
@@ -205,8 +230,8 @@ def geometry_figures(
     sampling = "uniform" if paper_method["variant"] == "uniform-travel" else "constant-angle"
     travel = {n: dps[(sampling, n)]["travel_mm"].to_numpy() for n in errors}
     pm = {k: paper_method[k] for k in ("variant", "boundary", "solver")}
-    figures.fig2_spacing(dps, out / "fig2_spacing", geometry)
-    figures.fig3_error(errors, travel, out / "fig3_error", geometry, pm)
+    case_figures.fig2_spacing(dps, out / "fig2_spacing", geometry)
+    case_figures.fig3_error(errors, travel, out / "fig3_error", geometry, pm)
     sel = summ[
         (summ.variant == pm["variant"])
         & (summ.boundary == pm["boundary"])
@@ -217,7 +242,7 @@ def geometry_figures(
             f"config key 'paper_method': {pm} is not in the grid (variants, boundaries, "
             "solvers); the figures need it. Add it, or run only results/fits/ targets."
         )
-    figures.fig3_error(
+    case_figures.fig3_error(
         errors,
         travel,
         out / "fig4_error_zoom",
@@ -225,11 +250,11 @@ def geometry_figures(
         pm,
         zoom=float(sel.interior_max_err.max()),
     )
-    figures.boundary_conditions(errors, out / "boundary_conditions", geometry)
-    figures.knots(errors, out / "knots", geometry)
-    figures.solver_convergence(diags, out / "solver_convergence", geometry)
+    case_figures.boundary_conditions(errors, out / "boundary_conditions", geometry)
+    case_figures.knots(errors, out / "knots", geometry)
+    case_figures.solver_convergence(diags, out / "solver_convergence", geometry)
     if peer_names and peer_n in errors:
-        figures.peers(errors[peer_n], out / "peers", geometry, peer_n, pm, peer_names)
+        case_figures.peers(errors[peer_n], out / "peers", geometry, peer_n, pm, peer_names)
 
 
 def geometry_comparison(error_csvs, summary_csv, stem, n, paper_method, labels=None, first=None):
@@ -237,24 +262,24 @@ def geometry_comparison(error_csvs, summary_csv, stem, n, paper_method, labels=N
 
     ``labels`` maps geometry -> display name; ``first`` is drawn on top.
     """
-    from quatspline.study import figures
+    from quatspline.study.figures import case_figures
 
     pm = {k: paper_method[k] for k in ("variant", "boundary", "solver")}
     errors = {g: pd.read_csv(p) for g, p in error_csvs.items()}
-    figures.geometries(errors, pd.read_csv(summary_csv), stem, n, pm, labels, first)
+    case_figures.geometries(errors, pd.read_csv(summary_csv), stem, n, pm, labels, first)
 
 
 def recording(
     geometry_yaml, curve_csv, errors_csv, out_rrd, title, datapoints_csv=None, paper_method=None
 ):
-    """The rerun recording of one (geometry, n) case (see :mod:`quatspline.study.recording`).
+    """The rerun recording of one (geometry, n) case (:mod:`quatspline.study.recordings.fit_case`).
 
     ``curve_csv`` holds the paper method's orientation at the truth samples
     (``travel_mm, qx, qy, qz, qw``), written by :func:`fit_case`;
     ``datapoints_csv`` the paper method's look-up points (marked on the plot),
     ``paper_method`` its ``variant, boundary, solver`` (named in the text panel).
     """
-    from quatspline.study.recording import write_recording
+    from quatspline.study.recordings.fit_case import write_recording
     from quatspline.suspension import load_model
 
     curve = pd.read_csv(curve_csv)
@@ -304,8 +329,8 @@ def report(
     """
     import yaml
 
-    from quatspline.study.claims import Evidence, evaluate_claims
-    from quatspline.study.report import write_report
+    from quatspline.study.report.claims import Evidence, evaluate_claims
+    from quatspline.study.report.markdown import write_report
 
     summary = pd.read_csv(summary_csv)
     with open(claims_yaml, encoding="utf-8") as fh:
@@ -320,7 +345,7 @@ def report(
     )
     verdicts = evaluate_claims(claims, evidence)
     write_csv(verdicts, out_claims_csv)
-    from quatspline.study.report import convergence_statement, robustness_pivot
+    from quatspline.study.report.markdown import convergence_statement, robustness_pivot
 
     extra = {t: (intro, pd.read_csv(p)) for t, (intro, p) in (extra_tables or {}).items()}
     for title, (intro, table) in list(extra.items()):
@@ -354,11 +379,11 @@ def report(
             **extra,
         }
     if truth_check_csv is not None:
-        from quatspline.study.report import truth_check_section
+        from quatspline.study.report.markdown import truth_check_section
 
         extra["Truth vs engine (Exudyn)"] = truth_check_section(pd.read_csv(truth_check_csv))
     if design_csvs:
-        from quatspline.study.report import design_section
+        from quatspline.study.report.markdown import design_section
 
         results = pd.concat([pd.read_csv(p) for p in design_csvs], ignore_index=True)
         extra["Look-up table design for a tolerance"] = design_section(
@@ -388,7 +413,7 @@ def convergence_study(
     geometry_yaml, ns, travel_range, n_samples, interior, out_table, out_orders, figure_stem
 ):
     """Convergence-order study on one geometry: table, fitted orders and figure."""
-    from quatspline.study.convergence import (
+    from quatspline.study.studies.convergence import (
         convergence_orders,
         convergence_table,
         figure_convergence,
@@ -409,8 +434,8 @@ def convergence_study(
 
 
 def robustness_study(steps_deg, spacing_ratios, n, seeds, out_table, figure_stem):
-    """Where each solver converges: table and figure (:mod:`quatspline.study.robustness`)."""
-    from quatspline.study.robustness import figure_robustness, robustness_table
+    """Where each solver converges (:mod:`quatspline.study.studies.robustness`)."""
+    from quatspline.study.studies.robustness import figure_robustness, robustness_table
 
     table = robustness_table(tuple(steps_deg), tuple(spacing_ratios), int(n), tuple(seeds))
     write_csv(table, out_table)
@@ -422,7 +447,7 @@ def solver_study(summary_csv, diagnostic_csvs, out_csv):
 
     ``diagnostic_csvs`` maps ``(geometry, n)`` to the case's residual histories.
     """
-    from quatspline.study.solver_study import contraction_factor
+    from quatspline.study.studies.solver_study import contraction_factor
 
     summary = pd.read_csv(summary_csv)
     rows = []
@@ -450,8 +475,124 @@ def solver_study(summary_csv, diagnostic_csvs, out_csv):
 
 def benchmark_tables(json_path, out_csv, figure_stem):
     """``results/benchmarks.csv`` and its figure from pytest-benchmark JSON."""
-    from quatspline.study.benchmarks import benchmarks_table, figure_benchmarks
+    from quatspline.study.studies.benchmarks import benchmarks_table, figure_benchmarks
 
     table = benchmarks_table(json_path)
     write_csv(table, out_csv)
     figure_benchmarks(table, figure_stem)
+
+
+def corner_figure(geometry_yaml, out_png, label):
+    """``figures/{geometry}/corner``: the hardpoints of a geometry file, labelled."""
+    from quatspline.study.figures.corner import corner_figure as draw
+
+    draw(geometry_yaml, Path(out_png).with_suffix(""), label)
+
+
+def design(geometry_yaml, geometry, travel_range, design, outputs, log=None):
+    """``results/design/{geometry}{,_tables,_errors}.csv``: the design study of one geometry.
+
+    ``design`` is the config's ``design`` block; ``outputs`` maps ``results``,
+    ``tables``, ``errors`` to paths; ``log`` a text stream for progress.
+    """
+    from quatspline.study.studies.design import design_study
+
+    results, tables, errors = design_study(
+        geometry_yaml,
+        geometry,
+        travel_range,
+        design["tolerances"],
+        design["strategies"],
+        design["boundaries"],
+        design["figure_tol"],
+        design["max_n"],
+        design["error_samples"],
+        skip=design["skip"],
+        log=log,
+    )
+    write_csv(results, outputs["results"])
+    write_csv(tables, outputs["tables"])
+    write_csv(errors, outputs["errors"])
+
+
+def design_figures(result_csvs, error_csvs, table_csvs, labels, points_png, errors_png, tol):
+    """``figures/design_points_vs_tolerance`` and ``figures/design_errors`` of all geometries."""
+    from quatspline.study.figures.design import figure_errors, figure_points_vs_tolerance
+
+    def stack(paths):
+        return pd.concat([pd.read_csv(p) for p in paths], ignore_index=True)
+
+    results, errors, tables = stack(result_csvs), stack(error_csvs), stack(table_csvs)
+    figure_points_vs_tolerance(results, Path(points_png).with_suffix(""), labels)
+    figure_errors(errors, tables, results, Path(errors_png).with_suffix(""), float(tol), labels)
+
+
+def design_recording(tables_csv, errors_csv, out_rrd, title):
+    """``rerun/design/{geometry}.rrd``: the chosen points and their errors."""
+    from quatspline.study.recordings.design import write_design_recording
+
+    write_design_recording(out_rrd, pd.read_csv(tables_csv), pd.read_csv(errors_csv), title)
+
+
+def readme(claims_csv, figure, corner, out_claims, out_figure, out_corner, readme_md="README.md"):
+    """``docs/readme/`` copies and the claims table in ``readme_md`` from results."""
+    import shutil
+
+    from quatspline.study.report.markdown import claims_markdown, readme_block
+
+    table = claims_markdown(pd.read_csv(claims_csv))
+    Path(out_claims).write_text(table + "\n", encoding="utf-8")
+    shutil.copyfile(figure, out_figure)
+    shutil.copyfile(corner, out_corner)
+    path = Path(readme_md)
+    path.write_text(readme_block(path.read_text(encoding="utf-8"), table), encoding="utf-8")
+
+
+def report_landing(claims_csv, figures, captions, config, overrides, out_rst):
+    """``report/landing.rst``: the claims, the headline figures with their captions (files)."""
+    from quatspline.study.report.html import landing_rst
+    from quatspline.study.report.markdown import provenance
+
+    texts = [" ".join(Path(c).read_text().split()) for c in captions]
+    landing_rst(
+        claims_csv,
+        list(zip(figures, texts, strict=True)),
+        provenance(config, overrides),
+        out_rst,
+    )
+
+
+def report_tables(table_csvs, out_pages, titles, intros):
+    """``report/tables/*.html``: each CSV as a report page."""
+    from quatspline.study.report.html import table_page
+
+    for args in zip(table_csvs, out_pages, titles, intros, strict=True):
+        table_page(*args)
+
+
+def user_table(entry, grid, tol, max_iter, interior, outputs):
+    """``results/tables/{name}/``: one user table through the study's variants."""
+    from quatspline.study.studies.user_tables import user_table as run
+
+    run(entry, grid, tol, max_iter, interior, outputs)
+
+
+def user_table_figures(entry, boundaries, diagnostics_csv, out_dir):
+    """The ``check`` and ``solver_convergence`` figures of one user table."""
+    from quatspline.study.figures.tables import user_table_figures as draw
+
+    draw(entry, boundaries, diagnostics_csv, out_dir)
+
+
+def user_table_error_figures(entry, errors_csv, out_dir, paper_method, peers):
+    """The error figures of a user table with a truth."""
+    from quatspline.study.figures.tables import user_table_error_figures as draw
+
+    draw(entry, errors_csv, out_dir, paper_method, peers)
+
+
+def user_tables_check(check_csvs, out_csv):
+    """``results/tables.csv``: the estimated and measured errors of every user table."""
+    from quatspline.study.studies.user_tables import collect_checks
+
+    collect_checks(check_csvs, out_csv)

@@ -25,9 +25,9 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.spatial.transform import Rotation
 
-from quatspline._quat import continuous_signs
 from quatspline.errors import ConvergenceError
 from quatspline.metrics import successive_angles
+from quatspline.rotations.quaternion import continuous_signs
 from quatspline.suspension.kinematics import DoubleWishbone, State
 
 if TYPE_CHECKING:
