@@ -5,7 +5,9 @@ Kim, Kim and Shin's cumulative B-spline quaternion curve (Houdek et al., eq. 8)
 .. math:: Q(t) = q_{-1} \prod_{i=0}^{n} \left(q_{i-1}^{-1} q_i\right)^{\tilde B_i(t)}
 
 on a non-uniform knot vector, with control points solved so that
-:math:`Q(T_i) = Q_i` at the data times and one end condition at each end.
+:math:`Q(T_i) = Q_i` at the data times and one end condition at each end
+(:func:`quatspline.fit.solve.solve`). Its length: one class, the documented
+API (its docstring is the user's reference), with its two evaluation paths.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from __future__ import annotations
 import bisect
 import functools
 import math
+import warnings
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
@@ -22,10 +25,11 @@ from quatspline import spline_file
 from quatspline.basis import segment
 from quatspline.basis.cumulative import KNOT_EXTENSIONS, cumulative_basis, extend_knots
 from quatspline.basis.segment_table import SegmentTable, evaluate_point, point_rows
-from quatspline.errors import ConvergenceError
+from quatspline.errors import ConvergenceError, CurveWarning
 from quatspline.fit.end_conditions import BOUNDARIES
 from quatspline.fit.interpolation_fast import link_vectors, relative_angles
 from quatspline.fit.solve import solve
+from quatspline.metrics import curve_swing
 from quatspline.rotations import quaternion, validation
 from quatspline.rotations.scipy_rotations import from_unit_quat
 
@@ -39,6 +43,8 @@ _SMALL_BATCH = 8  # up to this many query times: the Python-float path, point by
 _TOO_FAR = "query time too far beyond the data range: the extrapolated end polynomials overflow"
 #: Max angle (rad) between an accepted curve and its data (or 10 tol if larger).
 CURVE_TOL = 1e-12
+#: A curve that swings more than this (rad), or half its largest data step, warns.
+SWING_WARNING = np.radians(10.0)
 
 
 class QuaternionBSpline:
@@ -134,6 +140,16 @@ class QuaternionBSpline:
         (rad; fixed point: the max interpolation angle).
     residual : float
         Max angle (rad) between the evaluated curve ``s(T_i)`` and ``Q_i``.
+    max_swing : float
+        How far the curve wanders between its data (rad): the largest angle,
+        over all intervals, between a point of the curve and the nearest point
+        of the shortest arc joining that interval's two data rotations
+        (:func:`quatspline.metrics.curve_swing`; estimated from 15 samples per
+        interval, within 1 % of the true maximum on random curves, a lower
+        bound). A tame fit of smooth data swings by a small fraction of its
+        data steps; a fit that swings by more than max(10 degrees, half the
+        largest data step) comes with a :class:`~quatspline.CurveWarning`
+        naming the interval.
     converged : bool
         True: a solver that does not reach ``tol``, or a curve that misses the
         data by more than ``max(10 tol, 1e-12)`` rad when evaluated, raises
@@ -248,6 +264,21 @@ class QuaternionBSpline:
                 residual=self.residual,
                 history=self.residual_history,
             )
+        steps = relative_angles(data[:-1], data[1:])
+        limit = max(SWING_WARNING, 0.5 * float(np.max(steps)))
+        if segment.swing_bound(self._coeffs, self._links) > limit and self._swing[0] > limit:
+            swing, interval = self._swing
+            warnings.warn(
+                f"the fitted curve swings {swing:.3g} rad ({np.degrees(swing):.0f} degrees) away "
+                f"from the shortest arc between data points {interval} and {interval + 1} "
+                f"(times {t[interval]:.6g}, {t[interval + 1]:.6g}); more than "
+                f"{np.degrees(limit):.0f} degrees, max(10 degrees, half the largest data step). "
+                "It interpolates, but oscillates between the data: consider more or merged "
+                "points, a smoother placement (neighbouring spacings of similar size), or "
+                "boundary='natural'",
+                CurveWarning,
+                stacklevel=2,
+            )
 
     def _set_state(self, controls: np.ndarray, links: np.ndarray | None, exact=False) -> None:
         # Controls q_{-1}..q_n and links w_0..w_n; links None: shortest arcs of the
@@ -261,7 +292,7 @@ class QuaternionBSpline:
         links = np.array(links, dtype=float)
         self._controls, self._links = q, links
         self._fast = SegmentTable.from_controls(self.times, self._coeffs, q, links)
-        for name in ("_rows", "_seg_prev", "_seg_links", "_seg_theta2"):
+        for name in ("_rows", "_seg_prev", "_seg_links", "_seg_theta2", "_swing"):
             self.__dict__.pop(name, None)  # derived from the controls when first used
 
     # Read-only views for the reference kernel: segment i uses q_{i-1} (array
@@ -322,6 +353,20 @@ class QuaternionBSpline:
         self.metadata = doc["metadata"]
         self._set_state(doc["controls"], doc["links"], exact=True)
         return self
+
+    @functools.cached_property
+    def _swing(self) -> tuple[float, int]:
+        def curve(tq):
+            out = np.empty((tq.size, 4))
+            self._fast.evaluate(tq, 0, out)
+            return out
+
+        return curve_swing(self.times, self._data, curve)
+
+    @property
+    def max_swing(self) -> float:
+        """Largest angle (rad) between the curve and its data arcs (see the class docstring)."""
+        return self._swing[0]
 
     @property
     def links(self) -> np.ndarray:

@@ -14,7 +14,16 @@ import pandas as pd
 import pytest
 
 from quatspline.study.recordings.fit_case import read_orientations
-from quatspline.study.regression import TABLES, compare_png, compare_tables, config_mismatch
+from quatspline.study.regression import (
+    DATA_ONLY_FIGURES,
+    DESIGN_FIGURE,
+    FIGURE_DATA,
+    TABLES,
+    compare_designs,
+    compare_png,
+    compare_tables,
+    config_mismatch,
+)
 
 pytestmark = pytest.mark.regression
 REPO = Path(__file__).resolve().parents[2]
@@ -59,23 +68,25 @@ def test_table_matches_baseline(results, table):
         spec["skip"],
         spec.get("floor"),
         name=table,
+        status=spec.get("status"),
+        rtols=spec.get("rtols"),
     )
     assert not diffs, "\n".join(diffs)
 
 
 @pytest.mark.parametrize("name", _figure_files("csv"))
 def test_figure_data_matches_baseline(results, name):
-    diffs = compare_tables(
-        pd.read_csv(results / "figures" / name),
-        pd.read_csv(BASELINE / "figures" / name),
-        name=f"figures/{name}",
-        rtol=1e-6,
-        atol=1e-14,
-    )
+    actual = pd.read_csv(results / "figures" / name)
+    base = pd.read_csv(BASELINE / "figures" / name)
+    if name == DESIGN_FIGURE:
+        diffs = compare_designs(actual, base, name=f"figures/{name}")
+    else:
+        kw = {"rtol": 1e-6, "atol": 1e-14} | FIGURE_DATA.get(name, {})
+        diffs = compare_tables(actual, base, name=f"figures/{name}", **kw)
     assert not diffs, "\n".join(diffs)
 
 
-@pytest.mark.parametrize("name", _figure_files("png"))
+@pytest.mark.parametrize("name", [n for n in _figure_files("png") if n not in DATA_ONLY_FIGURES])
 def test_figure_matches_baseline_image(results, name, tmp_path):
     # The diff image of a failure goes to tmp_path (pytest keeps the last runs), not results/.
     err = compare_png(
@@ -189,3 +200,34 @@ def test_readme_copies_match_the_results(results, tmp_path):
     ):
         err = compare_png(made, docs / copy, IMAGE_RMS_TOL, tmp_path)
         assert err is None, f"{copy}: {err}; {regenerate}"
+
+
+def test_a_refused_case_is_compared_by_its_status_only():
+    base = pd.read_csv(BASELINE / "robustness.csv")
+    spec = TABLES["robustness.csv"]
+    kw = {k: spec.get(k) for k in ("exact", "skip", "floor", "status", "rtols")}
+    refused = int(np.flatnonzero(base.status != "converged")[0])
+    fitted = int(np.flatnonzero((base.status == "converged") & (base.solver == "newton"))[0])
+    bad = base.copy()
+    bad.loc[refused, ["residual_rad", "iterations"]] = [1.0, 7]  # chaotic: not a difference
+    assert not compare_tables(bad, base, spec["keys"], **kw)
+    bad.loc[fitted, "residual_rad"] = 1e-10  # above the round-off floor: a difference
+    bad.loc[refused, "status"] = "converged"
+    diffs = compare_tables(bad, base, spec["keys"], name="robustness.csv", **kw)
+    assert len(diffs) == 2
+    assert "'status'" in " ".join(diffs) and "'residual_rad'" in " ".join(diffs)
+
+
+def test_a_design_may_step_only_at_its_threshold():
+    base = pd.DataFrame(
+        {"geometry": ["g", "g"], "strategy": ["s", "s"], "boundary": ["paper", "paper"],
+         "tol_rad": [1e-8, 1e-7], "n": [46, 20], "max_err_rad": [9.87e-9, 5e-8]}
+    )  # fmt: skip
+    assert not compare_designs(base.copy(), base)
+    stepped = base.assign(n=[47, 20], max_err_rad=[8e-9, 5e-8])  # 46 just passed: allowed
+    assert not compare_designs(stepped, base)
+    far = base.assign(n=[46, 21], max_err_rad=[9.87e-9, 4e-8])  # 20 passed far below tol
+    assert compare_designs(far, base) == ["designs: [geometry=g, strategy=s, boundary=paper, "
+                                          "tol_rad=1e-07] n 21 != baseline 20"]  # fmt: skip
+    moved = base.assign(max_err_rad=[9.87e-9, 5.5e-8])
+    assert len(compare_designs(moved, base)) == 1

@@ -7,8 +7,9 @@ from conftest import REPO
 
 from quatspline.accuracy import measure_error
 from quatspline.pose import PoseSpline
+from quatspline.study.figures.tables import user_table_figures
 from quatspline.study.studies.case import run_case
-from quatspline.study.studies.user_tables import user_table, user_table_figures
+from quatspline.study.studies.user_tables import user_table
 from quatspline.study.studies.variants import variant_grid
 from quatspline.suspension import datapoints_table, truth_table, uniform_travel
 from quatspline.tables import Table

@@ -32,11 +32,15 @@ wildcard_constraints:
     sampling="constant-angle|uniform",
 
 
+# The library's sources in this checkout (absolute: runs with -d DIR elsewhere find them too).
+SOURCES = Path(workflow.basedir) / "src" / "quatspline"
+
+
 def lib(*patterns):
     """Library sources matching glob patterns, for a rule that runs no step (the benchmarks)."""
     files = set()
     for pattern in patterns:
-        found = [str(p) for p in Path("src/quatspline").glob(pattern)]
+        found = [str(p) for p in SOURCES.glob(pattern)]
         if not found:
             raise ValueError(f"lib({pattern!r}): no file of src/quatspline matches")
         files.update(found)
@@ -53,7 +57,7 @@ def step_code(script):
     steps = re.findall(r"^from quatspline\.study\.steps import (\w+)$", text, re.M)
     if not steps:
         raise ValueError(f"workflow/scripts/{script}.py calls no quatspline.study.steps function")
-    return sorted({f"src/quatspline/{p}" for step in steps for p in step_sources(step)})
+    return sorted({str(SOURCES / p) for step in steps for p in step_sources(step)})
 
 
 CORE = ["__init__.py", "errors.py", "metrics.py", "rotations/*.py", "basis/*.py", "fit/*.py",

@@ -56,10 +56,18 @@ TABLES = {
         "exact": ["fixed_point_iterations", "newton_iterations"],
         "skip": [],
     },
+    # A refused fit's residual and step count are chaotic (they depend on the last
+    # bits of every BLAS kernel): such rows are compared by their status only. A
+    # fitted curve's residual below CURVE_TOL (1e-12 rad) is round-off; its
+    # contraction factor, the 50th root of a ratio of residuals near 1e-14 with
+    # relative round-off up to ~5e-2, is good to ~1e-3.
     "robustness.csv": {
         "keys": ["step_deg", "spacing_ratio", "seed", "solver"],
         "exact": ["status", "iterations"],
         "skip": [],
+        "status": ("status", "converged"),
+        "floor": {"residual_rad": 1e-12},
+        "rtols": {"contraction": 1e-3},
     },
     # Truth vs Exudyn: round-off-level differences match while both are within the targets.
     "truth_check.csv": {
@@ -69,7 +77,27 @@ TABLES = {
         "floor": {"max_angle_diff_rad": 1e-12, "max_wheel_center_diff_mm": 1e-9},
     },
 }
-# Figure data: compared on all columns (row order is deterministic).
+# Figure data: compared on all columns (row order is deterministic), with these
+# exceptions per figure (compare_tables keyword arguments).
+FIGURE_DATA = {
+    "robustness.csv": {k: v for k, v in TABLES["robustness.csv"].items() if k != "skip"},
+    # theta_e at the data points is round-off (1e-16..1e-14 rad) and moves with
+    # the BLAS kernels; every error the figure is about lies above 1e-13 rad.
+    "boundary_conditions.csv": {"floor": {"theta_e": 1e-13}},
+    "knots.csv": {"floor": {"theta_e": 1e-13}},
+    "fig3_error.csv": {"floor": {"theta_e": 1e-13}},
+    "fig4_error_zoom.csv": {"floor": {"theta_e": 1e-13}},
+}
+# Figures compared through their data only: their log axes draw round-off-level
+# errors whose dips move with the CPU's kernels, or (the design figure) a count
+# decided at a threshold (compare_designs).
+DATA_ONLY_FIGURES = ("boundary_conditions.png", "knots.png", "design_points_vs_tolerance.png")
+#: The design figure's data: see compare_designs.
+DESIGN_FIGURE = "design_points_vs_tolerance.csv"
+#: Relative spread of a design's certified max error between CPUs (measured: 3.7 %
+#: between Intel and AMD EPYC kernels for bmw_e90_front, equidistributed, paper ends,
+#: 1e-8 rad; the placement is iterated from measured errors), with margin.
+DESIGN_RTOL = 0.05
 FIGURE_DATA_GLOB = "figures/*.csv"
 FIGURE_PNG_GLOB = "figures/*.png"
 # Opt-in outputs made of timings (snakemake benchmarks), and the diff images a
@@ -94,15 +122,20 @@ def compare_tables(
     atol=1e-15,
     name="table",
     limit=20,
+    status=None,
+    rtols=None,
 ) -> list[str]:
     """Differences between two tables, one readable line each (empty: equal).
 
     Rows are matched on ``keys`` (or by position when there are none).
-    Numeric columns not in ``exact`` may differ by ``atol + rtol * |baseline|``;
-    NaN equals NaN; a column in ``floor`` (name -> value) also matches when
-    both values are at most that floor (round-off level quantities).
+    Numeric columns not in ``exact`` may differ by ``atol + rtol * |baseline|``
+    (``rtols``: column -> its own rtol); NaN equals NaN; a column in ``floor``
+    (name -> value) also matches when both values are at most that floor
+    (round-off level quantities). ``status``: ``(column, value)``; a row where
+    either table's ``column`` is not ``value`` is compared on that column only
+    (the other numbers of a failed case are chaotic).
     """
-    floor = floor or {}
+    floor, rtols = floor or {}, rtols or {}
     out = []
     keys = list(keys)
     if set(actual.columns) != set(baseline.columns):
@@ -128,6 +161,10 @@ def compare_tables(
         if len(actual) != len(baseline):
             return out + [f"{name}: {len(actual)} rows, baseline has {len(baseline)}"]
         a, b = actual.reset_index(drop=True), baseline.reset_index(drop=True)
+    compared = np.ones(len(b), dtype=bool)
+    if status is not None:
+        col, value = status
+        compared = ((a[col] == value) & (b[col] == value)).to_numpy()
     for col in b.columns:
         if col in keys or col in skip or col not in a.columns:
             continue
@@ -135,17 +172,49 @@ def compare_tables(
         numeric = pd.api.types.is_numeric_dtype(vb) and pd.api.types.is_numeric_dtype(va)
         if numeric and col not in exact:
             x, y = va.to_numpy(float), vb.to_numpy(float)
-            ok = (np.abs(x - y) <= atol + rtol * np.abs(y)) | (np.isnan(x) & np.isnan(y))
+            tol = atol + rtols.get(col, rtol) * np.abs(y)
+            ok = (np.abs(x - y) <= tol) | (np.isnan(x) & np.isnan(y))
             if col in floor:
                 ok |= (np.abs(x) <= floor[col]) & (np.abs(y) <= floor[col])
             bad = ~ok
         else:
             bad = ~((va.astype(str) == vb.astype(str)).to_numpy())
+        if status is not None and col != status[0]:
+            bad &= compared
         for i in np.flatnonzero(bad)[:limit]:
             where = _label(b.iloc[i], keys) if keys else f"row {i}"
             out.append(
                 f"{name}: [{where}] column {col!r}: {va.iloc[i]!r} != baseline {vb.iloc[i]!r}"
             )
+    return out
+
+
+def compare_designs(actual: pd.DataFrame, baseline: pd.DataFrame, name="designs") -> list[str]:
+    """Differences between two design tables, allowing what a threshold decides.
+
+    Columns ``geometry, strategy, boundary, tol_rad, n, max_err_rad``. The same
+    ``n``: both certified errors within the tolerance and within
+    :data:`DESIGN_RTOL` of each other. ``n`` one apart: allowed when the smaller
+    design's certified error lies within :data:`DESIGN_RTOL` of the tolerance
+    (it just passed here and just failed there). Anything else is a difference.
+    """
+    keys = ["geometry", "strategy", "boundary", "tol_rad"]
+    out = compare_tables(actual, baseline, keys, skip=["n", "max_err_rad"], name=name)
+    m = actual.merge(baseline, on=keys, suffixes=("", "_base"))
+    for _, r in m.iterrows():
+        where = _label(r, keys)
+        if r.n == r.n_base:
+            close = abs(r.max_err_rad - r.max_err_rad_base) <= DESIGN_RTOL * r.max_err_rad_base
+            if not (close and max(r.max_err_rad, r.max_err_rad_base) <= r.tol_rad):
+                out.append(
+                    f"{name}: [{where}] max_err_rad {r.max_err_rad!r} != baseline "
+                    f"{r.max_err_rad_base!r}"
+                )
+        else:
+            smaller = r.max_err_rad if r.n < r.n_base else r.max_err_rad_base
+            near = (1.0 - DESIGN_RTOL) * r.tol_rad <= smaller <= r.tol_rad
+            if not (abs(r.n - r.n_base) == 1 and near):
+                out.append(f"{name}: [{where}] n {r.n} != baseline {r.n_base}")
     return out
 
 

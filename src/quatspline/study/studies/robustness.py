@@ -18,14 +18,16 @@ the figure only); quaternions scalar-last.
 
 from __future__ import annotations
 
+import warnings
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.colors import ListedColormap
 from scipy.spatial.transform import Rotation, RotationSpline
 
-from quatspline.errors import ConvergenceError
-from quatspline.metrics import angle_between
+from quatspline.errors import ConvergenceError, CurveWarning
+from quatspline.metrics import angle_between, curve_swing
 from quatspline.spline import QuaternionBSpline
 from quatspline.study.plotting import save_figure, style
 from quatspline.study.studies.solver_study import contraction_factor
@@ -52,6 +54,7 @@ TABLE_COLUMNS = (
     "residual_rad",
     "contraction",
     "max_link_rad",
+    "max_swing_rad",
 )
 #: Max angle (rad) between a converged curve and its data points.
 CURVE_TOL = 1e-12
@@ -138,8 +141,11 @@ def solve_case(times, rotations, solver: str, max_iter: int | None = None) -> di
         :func:`~quatspline.study.studies.solver_study.contraction_factor`;
         fixed-point only, else NaN), ``max_link_rad`` (longest link vector
         ``|w_c|`` of a converged curve, else NaN; pi is the limit of the
-        shortest-arc eq. 14, free links may exceed it; NaN for scipy) and
-        ``history`` (residuals, rad).
+        shortest-arc eq. 14, free links may exceed it; NaN for scipy),
+        ``max_swing_rad`` (how far a fitted curve wanders from the shortest
+        arcs between neighbouring data, :func:`quatspline.metrics.curve_swing`,
+        for scipy's curve too; NaN without a curve) and ``history``
+        (residuals, rad).
 
     Notes
     -----
@@ -158,16 +164,22 @@ def solve_case(times, rotations, solver: str, max_iter: int | None = None) -> di
         with np.errstate(invalid="ignore"):
             residual = float(np.max(angle_between(spline(times), rotations)))
         ok = np.isfinite(residual) and residual <= CURVE_TOL
+        swing, _ = curve_swing(times, rotations.as_quat(), lambda tq: spline(tq).as_quat())
         return {
             "status": "converged" if ok else "wrong-curve",
             "iterations": -1,
             "residual_rad": residual,
             "contraction": np.nan,
             "max_link_rad": np.nan,
+            "max_swing_rad": swing,
             "history": [],
         }
     try:
-        s = QuaternionBSpline(times, rotations, boundary="paper", solver=solver, max_iter=max_iter)
+        with warnings.catch_warnings():  # a swinging curve warns; its swing is recorded
+            warnings.simplefilter("ignore", CurveWarning)
+            s = QuaternionBSpline(
+                times, rotations, boundary="paper", solver=solver, max_iter=max_iter
+            )
     except ConvergenceError as err:
         hist = list(err.history)
         last = hist[-1] if hist else np.nan
@@ -176,12 +188,13 @@ def solve_case(times, rotations, solver: str, max_iter: int | None = None) -> di
         status = "diverged" if diverged else "ConvergenceError"
         iterations = err.iterations
         residual = err.residual if err.residual is not None else last
-        max_link = np.nan
+        max_link = swing = np.nan
     else:
         hist = list(s.residual_history)
         status = "converged" if s.residual <= CURVE_TOL else "wrong-curve"
         iterations, residual = s.iterations, s.residual
         max_link = float(np.max(np.linalg.norm(s.links, axis=1)))
+        swing = s.max_swing
     rho = contraction_factor(hist) if solver == "fixed-point" else np.nan
     return {
         "status": status,
@@ -189,6 +202,7 @@ def solve_case(times, rotations, solver: str, max_iter: int | None = None) -> di
         "residual_rad": float(residual) if residual is not None else np.nan,
         "contraction": rho,
         "max_link_rad": max_link,
+        "max_swing_rad": swing,
         "history": hist,
     }
 
@@ -245,9 +259,10 @@ def figure_robustness(df: pd.DataFrame, stem):
     """Three heat maps (eq. 14, library Newton, scipy): fraction of seeds fitted.
 
     Rows: spacing ratio; columns: step angle (deg). Each cell is annotated
-    with the converged fraction, the median iterations ``k`` of the
-    converged seeds and, for fixed-point, the median measured contraction
-    factor per sweep ``rho`` (> 1: moving away from the data). Saved with
+    with the converged fraction, the median swing ``s`` of the fitted curves
+    (deg, :func:`quatspline.metrics.curve_swing`), the median iterations
+    ``k`` of the converged seeds and, for fixed-point, the median measured
+    contraction factor per sweep ``rho`` (> 1: moving away from the data). Saved with
     :func:`~quatspline.study.plotting.save_figure` (the table as CSV).
     """
     steps = sorted(df["step_deg"].unique())
@@ -271,10 +286,20 @@ def figure_robustness(df: pd.DataFrame, stem):
                 )
                 .reindex(index=ratios, columns=steps)
             )
+            swing = (
+                d[d["status"] == "converged"]
+                .pivot_table(
+                    index="spacing_ratio", columns="step_deg", values="max_swing_rad",
+                    aggfunc="median",
+                )
+                .reindex(index=ratios, columns=steps)
+            )  # fmt: skip
             im = ax.imshow(conv.to_numpy(float), cmap=_CMAP, vmin=0, vmax=1, aspect="auto")
             for i in range(len(ratios)):
                 for j in range(len(steps)):
                     text = f"{conv.iat[i, j]:.2f}"
+                    if np.isfinite(swing.iat[i, j]):
+                        text += f"\ns={np.degrees(swing.iat[i, j]):.0f}\u00b0"
                     if np.isfinite(its.iat[i, j]) and its.iat[i, j] >= 0:  # scipy: no count
                         text += f"\nk={its.iat[i, j]:.0f}"
                     if solver == "fixed-point" and np.isfinite(rho.iat[i, j]):
@@ -289,7 +314,9 @@ def figure_robustness(df: pd.DataFrame, stem):
         fig.colorbar(im, ax=axes, label="fraction of seeds fitted", shrink=0.9)
         fig.supxlabel(
             "In each cell: the fraction of seeds fitted (interpolating to 1e-12 rad); "
-            "k = median iterations of the fitted seeds; \u03c1 = median contraction factor of "
+            "s = median swing of the fitted curves (largest angle from the shortest arc between "
+            "neighbouring data points); k = median iterations of the fitted seeds; "
+            "\u03c1 = median contraction factor of "
             "the residual per fixed-point sweep (\u03c1 < 1 converges, \u03c1 > 1 moves away "
             "from the data).",
             fontsize=8,
