@@ -18,21 +18,30 @@ class ConvergenceError(RuntimeError):
         Residual in rad at that point (max angle between curve and data).
     history : sequence of float, optional
         Residual after each iteration, starting with the initial guess.
+    stages : sequence of str, optional
+        Where several stages were tried (Newton with shortest-arc links, free
+        links, path following, ...): one line per stage, what it was and why
+        it stopped. The message itself stays short.
     """
 
-    def __init__(self, message, iterations=None, residual=None, history=None):
+    def __init__(self, message, iterations=None, residual=None, history=None, stages=None):
         super().__init__(message)
         self.iterations = iterations
         self.residual = residual
         self.history = list(history) if history is not None else []
+        self.stages = list(stages) if stages is not None else []
 
 
 class CurveWarning(UserWarning):
     """A curve was returned that interpolates but is not what one would draw.
 
-    Issued when the only interpolating curve found with the requested end
-    conditions turns by more than a full turn between neighbouring control
-    points (found by the last-resort multistart of the free-link solver): it
-    passes through the data and meets the end conditions, verified, but spins
-    between them. The message names the largest link and what to try.
+    Issued when a fitted curve swings far from its data: more than
+    max(10 degrees, half the largest data step) away from the shortest arc
+    between neighbouring data rotations
+    (:attr:`quatspline.QuaternionBSpline.max_swing`; the message names the
+    interval), and when the only curve found with the requested end
+    conditions came from the last-resort multistart of the free-link solver
+    (the message names its largest link). Such a curve passes through the
+    data and meets the end conditions, verified, but oscillates or spins
+    between them.
     """

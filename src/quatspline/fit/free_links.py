@@ -74,8 +74,9 @@ class FreeLinkResult:
     iterations: int
     history: list = field(default_factory=list)
     converged: bool = False
-    reason: str = ""
+    stages: list = field(default_factory=list)  # what was tried and why each stopped
     multistart: bool = False  # found by :func:`multistart` (the last resort)
+    peak: float = 0.0  # largest |w_c| (rad) of any accepted iterate
 
 
 def _rot_t(q):
@@ -288,7 +289,7 @@ class Blend:
         return (1.0 - self.mu) * a + self.mu * b
 
 
-def boundary_homotopy(data, a, b, first, second, guess, tol, max_iter, history):
+def boundary_homotopy(data, a, b, first, second, guess, tol, max_iter, history, peak=None):
     """Continue a solution (q, w) with ``first`` ends to ``second`` ends.
 
     ``first``, ``second``: (start, end) pairs. Returns (q, w, converged, reason).
@@ -302,7 +303,7 @@ def boundary_homotopy(data, a, b, first, second, guess, tol, max_iter, history):
         new = min(1.0, mu + dmu)
         ends = [Blend(f, s_, new) for f, s_ in zip(first, second, strict=True)]
         system = _System(data, a, b, *ends)
-        qn, wn, ok, sub = _corrector(system, data, q, w, new == 1.0, tol, max_iter)
+        qn, wn, ok, sub = _corrector(system, data, q, w, new == 1.0, tol, max_iter, peak)
         used += len(sub)
         if ok:
             history.extend(sub[1:])
@@ -318,14 +319,15 @@ def boundary_homotopy(data, a, b, first, second, guess, tol, max_iter, history):
     return q, w, False, "boundary homotopy did not reach mu = 1"
 
 
-def _corrector(system, data, q, w, final, tol, max_iter):
+def _corrector(system, data, q, w, final, tol, max_iter, peak=None):
     """Newton of one continuation step: to ``tol`` at the end, else to 1e-10, in few steps.
 
     Returns (q, w, converged, history of this corrector).
     """
     sub: list = []
     step_tol = tol if final else max(tol, 1e-10)
-    qn, wn, ok, _ = _newton(system, data, q, w, step_tol, min(max_iter, _CORRECTOR_STEPS), sub)
+    steps = min(max_iter, _CORRECTOR_STEPS)
+    qn, wn, ok, _ = _newton(system, data, q, w, step_tol, steps, sub, peak)
     return qn, wn, ok, sub
 
 
@@ -333,8 +335,12 @@ def _max_norm(v):
     return float(np.sqrt(np.max(np.sum(v * v, axis=-1)))) if v.size else 0.0
 
 
-def _newton(system, data, q, w, tol, max_iter, history):
-    """Damped Newton from (q, w); returns (q, w, converged, reason)."""
+def _newton(system, data, q, w, tol, max_iter, history, peak=None):
+    """Damped Newton from (q, w); returns (q, w, converged, reason).
+
+    ``peak``: a one-element list, the running maximum of ``|w_c|`` (rad) over
+    the accepted iterates, updated in place.
+    """
     parts = system.residuals(data, q, w)
     f = system.vector(parts)
     meas, _ = system.measure(q, w, parts)
@@ -363,67 +369,76 @@ def _newton(system, data, q, w, tol, max_iter, history):
             return q, w, False, "no step along the Newton direction decreases the residual"
         q, w, parts, f = qt, wt, pt, ft
         q = q / np.sqrt(np.sum(q * q, axis=1))[:, None]
+        if peak is not None:
+            peak[0] = max(peak[0], _max_norm(w))
         meas, _ = system.measure(q, w, parts)
         history.append(meas)
     return q, w, meas <= tol, "" if meas <= tol else f"step limit {max_iter} reached"
 
 
-def solve(data, a, b, ends, tol, max_iter, via=None):
+def solve(data, a, b, ends, tol, max_iter, via=None, peak=None):
     """Free-link Newton, then path following in lambda where it stalls.
 
     ``ends(lam)`` returns the (start, end) :class:`EndCondition` pair for the
     data scaled by ``lam`` (:func:`geodesic_scaled`; targets such as the
     paper's reflected end controls or clamped rates follow ``lam``).
-    Returns a :class:`FreeLinkResult`; ``converged`` False with a ``reason``
-    if neither reaches ``tol``. ``iterations`` counts Newton steps over all
-    stages; the history holds the max residual measure after each.
+    Returns a :class:`FreeLinkResult`; ``converged`` False with the ``stages``
+    tried and why each stopped if none reaches ``tol``. ``iterations`` counts
+    Newton steps over all stages; the history holds the max residual measure
+    after each. ``peak`` as in :func:`_newton` (default: the result's own).
     """
+    peak = [0.0] if peak is None else peak
     history: list = []
     system = _System(data, a, b, *ends(1.0))
     q0, w0 = initial_state(data)
-    q, w, ok, reason = _newton(system, data, q0, w0, tol, max_iter, history)
+    peak[0] = max(peak[0], _max_norm(w0))
+    q, w, ok, reason = _newton(system, data, q0, w0, tol, max_iter, history, peak)
     if ok:
-        return FreeLinkResult(q, w, len(history) - 1, history, True)
-    first_reason = reason
-    q, w, ok, reason = _continuation(data, a, b, ends, tol, max_iter, history)
+        return FreeLinkResult(q, w, len(history) - 1, history, True, peak=peak[0])
+    stages = [f"free-link Newton from the data steps: {reason}"]
+    q, w, ok, reason = _continuation(data, a, b, ends, tol, max_iter, history, peak)
     steps = len(history) - 1
     if ok:
-        return FreeLinkResult(q, w, steps, history, True)
-    why = f"Newton from the data steps: {first_reason}; path following: {reason}"
+        return FreeLinkResult(q, w, steps, history, True, peak=peak[0])
+    stages.append(f"path following in the data scale: {reason}")
     if via is not None:
         # From the solution with other ends (``via``: (start, end), e.g. natural):
         # Newton directly, else a homotopy in the end conditions.
         sub: list = []
-        first = solve(data, a, b, lambda lam: via, tol, max_iter)
+        kind = via[0].kind
+        first = solve(data, a, b, lambda lam: via, tol, max_iter, peak=peak)
         if first.converged:
             system = _System(data, a, b, *ends(1.0))
             q, w, ok, reason = _newton(
-                system, data, first.controls, first.links, tol, max_iter, sub
+                system, data, first.controls, first.links, tol, max_iter, sub, peak
             )
             if ok:
                 history.extend(first.history[1:] + sub[1:])
-                return FreeLinkResult(q, w, len(history) - 1, history, True)
+                return FreeLinkResult(q, w, len(history) - 1, history, True, peak=peak[0])
             sub = []
             q, w, ok, reason = boundary_homotopy(
-                data, a, b, via, ends(1.0), (first.controls, first.links), tol, max_iter, sub
-            )
+                data, a, b, via, ends(1.0), (first.controls, first.links), tol, max_iter, sub,
+                peak,
+            )  # fmt: skip
             history.extend(first.history[1:] + sub)
             if ok:
-                return FreeLinkResult(q, w, len(history) - 1, history, True)
-            why += f"; from {via[0].kind} ends: {reason}"
+                return FreeLinkResult(q, w, len(history) - 1, history, True, peak=peak[0])
+            stages.append(f"from the {kind} curve, a homotopy in the end conditions: {reason}")
             sub = []
-            found = multistart(data, a, b, ends(1.0), first, tol, max_iter, sub)
+            found = multistart(data, a, b, ends(1.0), first, tol, max_iter, sub, peak)
             history.extend(sub)
             if found is not None:
                 q, w = found
-                return FreeLinkResult(q, w, len(history) - 1, history, True, multistart=True)
-            why += f"; {MULTISTART_TRIES} Newton starts near the {via[0].kind} curve found none"
+                return FreeLinkResult(
+                    q, w, len(history) - 1, history, True, multistart=True, peak=peak[0]
+                )
+            stages.append(f"{MULTISTART_TRIES} Newton starts near the {kind} curve: none converged")
         else:
-            why += f"; {via[0].kind} ends found no curve either"
-    return FreeLinkResult(q, w, len(history) - 1, history, False, why)
+            stages += [f"with {kind} ends first: {x}" for x in first.stages]
+    return FreeLinkResult(q, w, len(history) - 1, history, False, stages, peak=peak[0])
 
 
-def multistart(data, a, b, ends, base: FreeLinkResult, tol, max_iter, history):
+def multistart(data, a, b, ends, base: FreeLinkResult, tol, max_iter, history, peak=None):
     """Newton from perturbations of ``base`` near the ends; the tamest curve found, or None.
 
     The last resort of :func:`solve` (end conditions with a ``via``, e.g.
@@ -451,7 +466,8 @@ def multistart(data, a, b, ends, base: FreeLinkResult, tol, max_iter, history):
             )
             w[part] += MULTISTART_SCALE * rng.normal(size=(k, 3))
         sub: list = []
-        qn, wn, ok, _ = _newton(system, data, q, w, tol, min(max_iter, MULTISTART_STEPS), sub)
+        steps = min(max_iter, MULTISTART_STEPS)
+        qn, wn, ok, _ = _newton(system, data, q, w, tol, steps, sub, peak)
         if ok:
             found.append((float(np.max(np.sum(wn * wn, axis=1))), qn, wn, sub))
             if len(found) == MULTISTART_KEEP:
@@ -463,7 +479,7 @@ def multistart(data, a, b, ends, base: FreeLinkResult, tol, max_iter, history):
     return q, w
 
 
-def _continuation(data, a, b, ends, tol, max_iter, history):
+def _continuation(data, a, b, ends, tol, max_iter, history, peak=None):
     lam, dlam = 0.0, 0.25
     q = w = None
     corrector_budget = 10 * max_iter
@@ -479,7 +495,7 @@ def _continuation(data, a, b, ends, tol, max_iter, history):
         else:
             # Predictor: links scaled with lambda, the controls kept.
             qp, wp = q, w * (new / lam)
-        qn, wn, ok, sub = _corrector(system, target, qp, wp, new == 1.0, tol, max_iter)
+        qn, wn, ok, sub = _corrector(system, target, qp, wp, new == 1.0, tol, max_iter, peak)
         used += len(sub)
         jump = float(np.max(np.abs(wn - wp))) if ok else np.inf
         if ok and jump <= MAX_JUMP:

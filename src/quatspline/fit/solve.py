@@ -145,14 +145,21 @@ def _free_links(data, a, b, start, end, tol, max_iter, first: ConvergenceError) 
     history = list(first.history) + list(fl.history[1:] if first.history else fl.history)
     iterations = (first.iterations or 0) + fl.iterations
     if not fl.converged:
+        h = start.h
+        other = "" if start.kind == "natural" else ", or natural ends"
+        tried = "shortest-arc Newton, free-link Newton, path following in the data scale"
+        if via is not None:
+            tried += f", and from the {via[0].kind} curve"
         raise ConvergenceError(
-            f"no interpolating curve found (boundary {start.kind!r}): shortest-arc Newton: "
-            f"{first}; free-link Newton: {fl.reason}. Try another boundary, more data points "
-            "between large rotation steps (steps near 180 degrees are ambiguous), or a larger "
-            "max_iter",
+            f"no interpolating curve found with {start.kind!r} ends (tried {tried}); knot "
+            f"spacing ratio {float(h.max() / h.min()):.3g} (largest over smallest spacing), "
+            f"links reached {fl.peak:.3g} rad before stopping. Use fewer or merged points or a "
+            f"smoother placement (neighbouring spacings of similar size){other}; data steps "
+            "near 180 degrees are ambiguous. err.stages says why each stage stopped",
             iterations=iterations,
             residual=history[-1] if history else None,
             history=history,
+            stages=[f"shortest-arc Newton: {first}"] + fl.stages,
         )
     if fl.multistart:
         worst = float(np.sqrt(np.max(np.sum(fl.links**2, axis=1))))

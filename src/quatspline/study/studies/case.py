@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from quatspline.continuity import knot_jumps
-from quatspline.metrics import angle_between
+from quatspline.metrics import angle_between, curve_swing
 from quatspline.study.studies.error_measure import interior_mask, mean_spacing_angle
 from quatspline.study.studies.variants import Fit, fit_variant, rotations_of
 from quatspline.study.studies.wheel_centre import wheel_centre_error
@@ -40,6 +40,7 @@ SUMMARY_COLUMNS = [
     "velocity_jump",
     "acceleration_jump",
     "jerk_jump",
+    "max_swing_rad",
     "iterations",
     "residual_rad",
     "converged",
@@ -70,6 +71,11 @@ def _jumps(fit: Fit, angular_scale: float) -> list[float]:
         scale = np.max(np.linalg.norm(s(s.times, order), axis=1))
         out.append(float(np.max(knot_jumps(s, order)) / max(scale, angular_scale)))
     return out
+
+
+def _quats_of(interpolant):
+    """``t -> unit quaternions (m, 4)`` of an interpolant ``t -> Rotation``."""
+    return lambda tq: interpolant(tq).as_quat()
 
 
 def run_case(
@@ -141,6 +147,7 @@ def run_case(
             k = int(np.argmax(te))
             at_data = angle_between(data_rot, fit.interpolant(data_x)) / theta
             vj, aj, jj = _jumps(fit, 0.0)
+            swing, _ = curve_swing(data_x, data_rot.as_quat(), _quats_of(fit.interpolant))
             row.update(
                 max_err=te.max(),
                 interior_max_err=te[inner].max(),
@@ -151,6 +158,7 @@ def run_case(
                 velocity_jump=vj,
                 acceleration_jump=aj,
                 jerk_jump=jj,
+                max_swing_rad=swing,
             )
             wc_err = wheel_centre_error(spec, dp, truth)
             if wc_err is None:

@@ -268,7 +268,7 @@ def figure_robustness(df: pd.DataFrame, stem):
     steps = sorted(df["step_deg"].unique())
     ratios = sorted(df["spacing_ratio"].unique())
     with style():
-        fig, axes = plt.subplots(1, 3, figsize=(17.0, 4.6), layout="constrained", sharey=True)
+        fig, axes = plt.subplots(1, 3, figsize=(17.0, 4.9), layout="constrained", sharey=True)
         for ax, solver in zip(axes, _SOLVERS, strict=True):
             d = df[df["solver"] == solver]
             conv = (
@@ -315,7 +315,7 @@ def figure_robustness(df: pd.DataFrame, stem):
         fig.supxlabel(
             "In each cell: the fraction of seeds fitted (interpolating to 1e-12 rad); "
             "s = median swing of the fitted curves (largest angle from the shortest arc between "
-            "neighbouring data points); k = median iterations of the fitted seeds; "
+            "neighbouring data points);\nk = median iterations of the fitted seeds; "
             "\u03c1 = median contraction factor of "
             "the residual per fixed-point sweep (\u03c1 < 1 converges, \u03c1 > 1 moves away "
             "from the data).",

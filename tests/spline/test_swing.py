@@ -1,0 +1,93 @@
+"""The swing of a fitted curve: how far it wanders from the shortest arcs between its data."""
+
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation, Slerp
+
+from quatspline import ConvergenceError, CurveWarning, QuaternionBSpline, angle_between
+from quatspline.basis.segment import swing_bound
+from quatspline.metrics import SWING_SAMPLES, arc_distance, curve_swing
+from quatspline.study.studies.robustness import synthetic_path
+
+
+@given(seed=st.integers(0, 10**6))
+def test_arc_distance_is_the_distance_to_the_nearest_arc_point(seed):
+    p, r, q = Rotation.random(3, random_state=seed)
+    arc = Slerp([0.0, 1.0], Rotation.concatenate([p, r]))(np.linspace(0.0, 1.0, 4001))
+    brute = float(np.min(angle_between(q, arc)))
+    got = float(arc_distance(q.as_quat(), p.as_quat(), r.as_quat()))
+    # 4001 slerp samples of an arc <= pi: the nearest sample is <= pi/8000 rad off.
+    assert got <= brute + 1e-12
+    assert brute - got <= np.pi / 8000
+    assert float(arc_distance(-q.as_quat(), p.as_quat(), -r.as_quat())) == pytest.approx(got)
+
+
+def test_arc_distance_of_a_point_on_the_arc_is_zero():
+    p, r = Rotation.random(2, random_state=7)
+    mid = Slerp([0.0, 1.0], Rotation.concatenate([p, r]))([0.3])
+    assert arc_distance(mid.as_quat()[0], p.as_quat(), r.as_quat()) < 1e-7
+
+
+def _curve(s):
+    return lambda tq: s(tq).as_quat()
+
+
+@given(
+    n=st.integers(3, 12),
+    seed=st.integers(0, 10**6),
+    step=st.floats(0.05, 1.5),
+    ratio=st.floats(1.0, 5.0),
+    boundary=st.sampled_from(["paper", "natural", "not-a-knot"]),
+)
+def test_max_swing_matches_a_dense_sampling(n, seed, step, ratio, boundary):
+    if boundary == "not-a-knot" and n < 4:
+        n = 4
+    t, r = synthetic_path(n, step, ratio, seed)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CurveWarning)
+        try:
+            s = QuaternionBSpline(t, r, boundary=boundary)
+        except ConvergenceError:
+            return
+    dense, _ = curve_swing(t, s._data, _curve(s), samples=32 * SWING_SAMPLES)
+    # The estimate's samples are among the dense ones: never above; within 1 %.
+    assert s.max_swing <= dense + 1e-12
+    assert dense - s.max_swing <= 0.01 * dense + 1e-12
+    assert s.max_swing <= swing_bound(s._coeffs, s._links) + 1e-12
+
+
+def test_a_curve_that_swings_warns_and_names_the_interval():
+    # 15 degree steps on alternating knots of ratio 100 (33 points): it converges,
+    # but every C2 interpolant oscillates on such knots.
+    t, r = synthetic_path(33, np.deg2rad(15.0), 100.0, 0)
+    with pytest.warns(CurveWarning, match=r"swings .* between data points \d+ and \d+") as rec:
+        s = QuaternionBSpline(t, r)
+    assert s.max_swing > np.radians(90.0)
+    assert f"{np.degrees(s.max_swing):.0f} degrees" in str(rec[0].message)
+
+
+def test_a_tame_suspension_table_does_not_warn():
+    from quatspline.suspension import DoubleWishbone, constant_angle_travel, load_geometry
+
+    model = DoubleWishbone(load_geometry("configs/suspension/hmmwv_front.yaml"))
+    travel = constant_angle_travel(model, 33, (-80.0, 80.0))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", CurveWarning)
+        s = QuaternionBSpline(travel, model.pose(travel).rotation)
+    steps = angle_between(s(travel[:-1]), s(travel[1:]))
+    # The curve bows off the chord by about 1 % of the 0.21 degree step here.
+    assert 0.0 < s.max_swing < 0.05 * float(np.max(steps))
+
+
+@pytest.mark.parametrize(("step_deg", "ratio", "seed"), [(15, 100, 0), (45, 100, 0), (170, 10, 1)])
+def test_no_tame_curve_is_refused_naming_the_spacing_ratio(step_deg, ratio, seed):
+    t, r = synthetic_path(12, np.deg2rad(step_deg), float(ratio), seed)
+    with pytest.raises(ConvergenceError, match=f"knot spacing ratio {ratio:g} ") as info:
+        QuaternionBSpline(t, r)
+    err = info.value
+    assert "links reached" in str(err) and len(str(err)) < 600
+    assert err.stages[0].startswith("shortest-arc Newton") and len(err.stages) >= 3
