@@ -115,8 +115,9 @@ def test_not_converging_within_max_iter_raises(data):
         QuaternionBSpline(t, r, solver="fixed-point", max_iter=3)
     assert info.value.iterations == 3 and info.value.residual > 1e-14
     assert len(info.value.history) == 4
-    with pytest.raises(ConvergenceError, match="Newton did not reach"):
+    with pytest.raises(ConvergenceError, match="no interpolating curve found") as info:
         QuaternionBSpline(t, r, solver="newton", max_iter=1)
+    assert "Newton did not reach tol=1e-14 rad in 1 steps" in info.value.stages[0]
 
 
 def test_steps_near_pi_fixed_point_fails_loudly_newton_fits():

@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 from quatspline import ConvergenceError, QuaternionBSpline
 from quatspline.fit import compiled
 from quatspline.fit.interpolation_fast import relative_angles
+from quatspline.fit.newton import ROUNDING_FLOOR
 
 pytest.importorskip("numba")
 
@@ -63,7 +64,15 @@ def test_newton_same_curve(n, seed, step, ratio, boundary):
     fast, ref = _both(t, r, boundary=boundary, **kw)
     angles = relative_angles(fast._controls, ref._controls)
     assert np.max(angles) <= SAME_CURVE
-    assert abs(fast.iterations - ref.iterations) <= 1
+    # The same steps: equal histories until the shorter one stops; a longer run
+    # only takes line-search steps at the rounding floor (ROUNDING_FLOOR tol),
+    # where the count is decided by round-off (n=4, seed=51, ratio 8: 2 vs 5).
+    k = min(fast.iterations, ref.iterations)
+    hist_f, hist_r = fast.residual_history[:k], ref.residual_history[:k]
+    # Below the solve tolerance (1e-14) the measures differ by round-off.
+    np.testing.assert_allclose(hist_f, hist_r, rtol=1e-6, atol=1e-14)
+    longer = fast if fast.iterations > ref.iterations else ref
+    assert max(longer.residual_history[k:], default=0.0) <= ROUNDING_FLOOR * 1e-14
     assert fast.residual <= 1e-13 and ref.residual <= 1e-13
 
 

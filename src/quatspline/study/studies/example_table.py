@@ -25,7 +25,7 @@ from quatspline.tables import MATRIX_COLUMNS, write_rows
 __all__ = ["EXAMPLE", "example_travel", "write_example"]
 
 EXAMPLE = {"table": "sedan_rig.csv", "truth": "sedan_rig_truth.csv"}
-GEOMETRY = Path(__file__).resolve().parents[3] / "configs" / "suspension" / "sedan.yaml"
+GEOMETRY = Path(__file__).resolve().parents[4] / "configs" / "suspension" / "sedan.yaml"
 N, TRUTH_SAMPLES, RANGE = 40, 500, (-80.0, 80.0)
 
 
