@@ -24,7 +24,7 @@ LAYERS = [
     ["spline_file", "spline", "continuity", "__init__"],
     ["pose", "tables", "accuracy", "suspension", "design", "engines"],
     ["cli", "__main__", "study/csv_output", "study/sources"],
-    ["study/plotting"],
+    ["study/plotting", "study/job_log"],
     ["study/studies"],
     ["study/figures", "study/recordings"],
     ["study/report"],
@@ -180,7 +180,7 @@ def test_step_code_names_scripts_that_call_a_step():
 def test_scripts_use_only_the_steps_door():
     for script in sorted((REPO / "workflow" / "scripts").glob("*.py")):
         imports = re.findall(r"^from (quatspline[\w.]*) import", script.read_text(), re.M)
-        assert set(imports) <= {"quatspline.study.steps"}, f"{script.name}: {imports}"
+        assert set(imports) <= {"quatspline.study.steps", "quatspline.study.job_log"}, script.name
 
 
 def test_step_sources_follow_lazy_imports():

@@ -1,12 +1,12 @@
 """Convergence-order study (rule convergence)."""
 
-import sys
 from pathlib import Path
 
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import convergence_study
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     convergence_study(
         sm.input.geometry,
         sm.params.n_points,

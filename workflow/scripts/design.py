@@ -1,16 +1,15 @@
 """Points needed per tolerance, strategy and end conditions on one geometry (rule design)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import design
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]) as log:
     design(
         sm.input.geometry,
         sm.wildcards.geometry,
         sm.params.travel_range,
         sm.params.design,
         {k: sm.output[k] for k in ("results", "tables", "errors")},
-        log=sys.stderr,
+        log=log,
     )

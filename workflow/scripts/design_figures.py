@@ -1,11 +1,10 @@
 """Figures design_points_vs_tolerance and design_errors (rule design_figures)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import design_figures
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     design_figures(
         sm.input.results,
         sm.input.errors,

@@ -4,14 +4,11 @@ For a rule with inputs ``tables`` and ``errors`` (``results/design/{geometry}_*.
 one ``.rrd`` output and the ``geometry`` wildcard; stderr goes to the rule's log if it has one.
 """
 
-import contextlib
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import design_recording
 
 sm = snakemake  # noqa: F821
-log = open(sm.log[0], "w") if sm.log else contextlib.nullcontext(sys.stderr)
-with log as sys.stderr:
+with job_log(sm.log[0] if sm.log else None):
     design_recording(
         sm.input.tables, sm.input.errors, sm.output[0], f"quatspline design {sm.wildcards.geometry}"
     )

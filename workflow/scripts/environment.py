@@ -1,9 +1,8 @@
 """results/environment.json (rule environment)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import environment
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     environment(sm.output[0])

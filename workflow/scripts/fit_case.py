@@ -1,11 +1,10 @@
 """Every variant of the grid for one (geometry, n) (rule fit_case)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import fit_case
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     fit_case(
         sm.wildcards.geometry,
         int(sm.wildcards.n),

@@ -1,12 +1,12 @@
 """results/figures/geometries (rule geometries_figure)."""
 
-import sys
 from pathlib import Path
 
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import geometry_comparison
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     geometry_comparison(
         dict(zip(sm.params.geometries, sm.input.errors, strict=True)),
         sm.input.summary,

@@ -1,11 +1,10 @@
 """The figure set of one geometry (rule geometry_figures)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import geometry_figures
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     ns = [int(n) for n in sm.params.n_points]
     keys = [(s, n) for s in sm.params.samplings for n in ns]
     geometry_figures(

@@ -1,11 +1,10 @@
 """docs/readme/ copies and README.md's claims table from results/ (rule readme)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import readme
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     readme(
         sm.input.claims,
         sm.input.figure,

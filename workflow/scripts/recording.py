@@ -1,11 +1,10 @@
 """The rerun recording of one (geometry, n) (rule recording)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import recording
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     recording(
         sm.input.geometry,
         sm.input.curve,

@@ -1,11 +1,10 @@
 """Exact truth, look-up tables and Exudyn cross-check of one geometry (rule reference)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import reference
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     keys = [(s, n) for s in sm.params.samplings for n in sm.params.n_points]
     reference(
         sm.input.geometry,

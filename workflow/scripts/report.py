@@ -1,11 +1,10 @@
 """Claims verdicts and results/report.md (rule report)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import report
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     cases = [(g, int(n)) for g, n in sm.params.cases]
     extra = {
         "Convergence order (default geometry)": (

@@ -1,11 +1,10 @@
 """The generated part of the report's landing page (rule report_landing)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import report_landing
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     report_landing(
         sm.input.claims,
         sm.input.figures,

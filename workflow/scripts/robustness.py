@@ -1,12 +1,12 @@
 """Solver robustness map (rule robustness)."""
 
-import sys
 from pathlib import Path
 
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import robustness_study
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     p = sm.params
     robustness_study(
         p.steps_deg,

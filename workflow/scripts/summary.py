@@ -1,9 +1,8 @@
 """results/summary.csv from the per-case summaries (rule summary)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import collect_summary
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     collect_summary(list(sm.input.data), sm.output[0])

@@ -1,11 +1,10 @@
 """Case tables and error check of one user table (rule user_table)."""
 
-import sys
-
+from quatspline.study.job_log import job_log
 from quatspline.study.steps import user_table
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as sys.stderr:
+with job_log(sm.log[0]):
     user_table(
         dict(sm.params.entry),
         dict(sm.params.grid),

@@ -53,6 +53,12 @@ from quatspline.rotations import quaternion
 __all__ = ["FreeLinkResult", "solve", "initial_state", "geodesic_scaled"]
 
 MAX_JUMP = 0.5  # rad: largest link change accepted between continuation steps
+#: Path following gives up early where it creeps: once it has used CREEP_AFTER of
+#: its corrector budget, lambda must be at least CREEP_RATE times the fraction
+#: used. Measured on the robustness grid (12 points, steps 15-178 deg, spacing
+#: ratios 2-100, 2 seeds): every continuation that reaches lambda = 1 keeps a
+#: rate >= 0.91; the refusals at ratio 100 from 30 deg creep at 0.06-0.41.
+CREEP_AFTER, CREEP_RATE = 0.25, 0.5
 _ARMIJO = 1e-4
 _MAX_HALVINGS = 20
 _CORRECTOR_STEPS = 15  # a corrector that needs more has left its branch: halve the step
@@ -487,6 +493,11 @@ def _continuation(data, a, b, ends, tol, max_iter, history, peak=None):
     while lam < 1.0:
         if used > corrector_budget:
             return q, w, False, f"more than {corrector_budget} corrector steps"
+        if used >= CREEP_AFTER * corrector_budget and lam < CREEP_RATE * used / corrector_budget:
+            return q, w, False, (
+                f"lambda reached only {lam:.3g} after {used} of {corrector_budget} corrector "
+                "steps: the branch from the trivial curve creeps (it folds before lambda = 1)"
+            )
         new = min(1.0, lam + dlam)
         target = geodesic_scaled(data, new)
         system = _System(target, a, b, *ends(new))
