@@ -44,6 +44,8 @@ robustness:
   spacing_ratios: [1, 2, 5, 10, 100]
   n: 12
   seeds: [0, 1]
+# The opt-in timing run (`snakemake --cores 2 benchmarks`): time per benchmark, s.
+benchmarks: {max_time: 1.0, min_rounds: 5}
 
 claims: paper/claims.yaml
 

@@ -26,6 +26,7 @@ def test_bench_design_auto(benchmark, tol):
         rounds=3,
         iterations=1,
     )
+    benchmark.extra_info.update(kind="design", method=f"auto, tol {tol:g}", n=len(table.travel))
     assert table.max_error <= tol
 
 
@@ -39,4 +40,6 @@ def test_bench_design_one(benchmark, strategy, boundary):
         return d.design(1e-7, strategy, boundary)
 
     table = benchmark.pedantic(run, rounds=3, iterations=1)
+    method = f"{strategy} {boundary}, tol 1e-07"
+    benchmark.extra_info.update(kind="design", method=method, n=len(table.travel))
     assert table.max_error <= 1e-7

@@ -63,16 +63,20 @@ rule run_benchmarks:
     # Opt-in (`snakemake --cores 2 benchmarks`): timings are not reproducible.
     input:
         code=lib(*CORE),
-        tests="tests/benchmarks",
+        tests=str(Path(workflow.basedir) / "tests" / "benchmarks"),
     output:
         f"{RESULTS}/benchmarks/benchmarks.json",
     log:
         f"{LOGS}/studies/benchmarks.log",
+    params:
+        max_time=config["benchmarks"]["max_time"],
+        min_rounds=config["benchmarks"]["min_rounds"],
     threads: 2  # the whole machine, so nothing else runs beside the timings
     resources:
         runtime=30,
     shell:
         "python -m pytest {input.tests} --benchmark-only -q -p no:cacheprovider "
+        "--benchmark-max-time={params.max_time} --benchmark-min-rounds={params.min_rounds} "
         "--benchmark-json={output} > {log} 2>&1"
 
 

@@ -103,6 +103,20 @@ properties:
         minItems: 1
         items: {type: integer, minimum: 0}
     required: [steps_deg, spacing_ratios, n, seeds]
+  benchmarks:
+    type: object
+    additionalProperties: false
+    description: the opt-in timing run (`snakemake --cores 2 benchmarks`, tests/benchmarks)
+    properties:
+      max_time:
+        type: number
+        exclusiveMinimum: 0
+        description: pytest-benchmark --benchmark-max-time per benchmark, s (its default 1.0)
+      min_rounds:
+        type: integer
+        minimum: 1
+        description: pytest-benchmark --benchmark-min-rounds (its default 5)
+    required: [max_time, min_rounds]
   design:
     type: object
     additionalProperties: false

@@ -1,4 +1,7 @@
 config:
+  benchmarks:
+    max_time: 1.0
+    min_rounds: 5
   boundaries:
   - paper
   - natural

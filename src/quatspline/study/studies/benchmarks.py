@@ -29,6 +29,7 @@ GROUPS = {
     "fit_random": "data points",
     "point_rotation": "query times per call",
     "point_rate": "query times per call",
+    "design": "table points designed",
 }
 COLUMNS = ["group", "method", "n", "median_s", "min_s", "rounds", "ratio_vs_scipy"]
 # One colour per method (numpy-path twins share it) across the panels, in the
