@@ -91,3 +91,18 @@ def test_no_tame_curve_is_refused_naming_the_spacing_ratio(step_deg, ratio, seed
     err = info.value
     assert "links reached" in str(err) and len(str(err)) < 600
     assert err.stages[0].startswith("shortest-arc Newton") and len(err.stages) >= 3
+
+
+def test_path_following_that_creeps_gives_up_early():
+    # 90 degree steps at ratio 100: the branch from the trivial curve folds near
+    # lambda = 0.05; path following stops after about a quarter of its budget.
+    from quatspline.fit import free_links
+
+    t, r = synthetic_path(12, np.deg2rad(90.0), 100.0, 1)
+    with pytest.raises(ConvergenceError) as info:
+        QuaternionBSpline(t, r)
+    creep = [s for s in info.value.stages if "creeps" in s]
+    assert creep, info.value.stages
+    used = int(creep[0].split(" after ")[1].split(" of ")[0])
+    assert used < 0.5 * 10 * 50  # the corrector budget is 10 max_iter
+    assert free_links.CREEP_AFTER * 500 <= used
