@@ -27,7 +27,9 @@ from quatspline.study.regression import (
 
 pytestmark = pytest.mark.regression
 REPO = Path(__file__).resolve().parents[2]
-RESULTS = REPO / "results"
+# QUATSPLINE_RESULTS: another run's directory (e.g. .ci/run's second run on other
+# BLAS kernels, results/prescott); tests whose outputs it lacks are deselected there.
+RESULTS = Path(os.environ.get("QUATSPLINE_RESULTS") or REPO / "results")
 BASELINE = Path(__file__).parent / "baseline"
 # RMS difference (0-255 grey levels) allowed between rendered and baseline PNGs:
 # rendering is deterministic on the pinned matplotlib (bundled FreeType), so any
@@ -44,8 +46,8 @@ def _skip_or_fail(why):
 
 @pytest.fixture(scope="module")
 def results():
-    if not (RESULTS / "summary.csv").is_file():
-        _skip_or_fail("results/ is missing: run `snakemake --cores 2` first")
+    if not (RESULTS / "config.yaml").is_file():
+        _skip_or_fail(f"{RESULTS} is missing: run `snakemake --cores 2` first")
     # Results of an edited configs/config.yaml are not a regression: say so, once.
     why = config_mismatch(RESULTS, BASELINE)
     if why:

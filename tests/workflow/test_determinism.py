@@ -14,11 +14,13 @@ def test_two_runs_give_byte_identical_outputs(small_run, tmp_path):
         p.relative_to(small_run)
         for p in (small_run / "results").rglob("*")
         if p.is_file() and p.suffix in {".csv", ".png", ".pdf", ".md", ".json"}
+        and "benchmarks" not in p.relative_to(small_run / "results").parts  # timings
     )
     second = sorted(
         p.relative_to(again)
         for p in (again / "results").rglob("*")
         if p.is_file() and p.suffix in {".csv", ".png", ".pdf", ".md", ".json"}
+        and "benchmarks" not in p.relative_to(again / "results").parts  # timings
     )
     assert first == second and len(first) > 50
     differing = []

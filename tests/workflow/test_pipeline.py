@@ -262,3 +262,19 @@ def test_small_run_writes_the_design_study(small_run):
     report = (small_run / "results/report.md").read_text()
     assert "## Look-up table design for a tolerance" in report
     assert "times fewer points than the paper's method" in report
+
+
+def test_every_job_of_the_small_run_has_its_cost(small_run):
+    costs = pd.read_csv(small_run / "results" / "benchmarks" / "rules.csv")
+    assert list(costs.columns) == ["rule", "wildcards", "wall_s", "cpu_s", "max_rss_mb"]
+    ran = {p.name for p in (small_run / "results" / "benchmarks" / "rules").iterdir()}
+    report_rules = {"report", "report_tables", "report_landing", "rule_costs"}
+    assert set(costs.rule) == ran - report_rules
+    assert {"reference", "fit_case", "geometry_figures", "robustness", "design"} <= set(costs.rule)
+    fits = costs[costs.rule == "fit_case"]
+    assert set(fits.wildcards) == {f"geometry={g},n={n}" for g in ("hmmwv_front", "sedan")
+                                   for n in (13, 33)}  # fmt: skip
+    assert (costs.wall_s > 0).all() and (costs.cpu_s > 0).all()
+    assert (costs.max_rss_mb < 1000).all()  # the Slurm profile asks for 1000 MB per job
+    landing = (small_run / "results" / "report" / "landing.rst").read_text()
+    assert f"Cost of the run before the report: {len(costs)} jobs" in landing

@@ -64,6 +64,12 @@ CORE = ["__init__.py", "errors.py", "metrics.py", "rotations/*.py", "basis/*.py"
         "spline.py", "continuity.py", "spline_file.py"]
 
 
+def bench(rule, *wildcards):
+    """The rule's Snakemake benchmark file: RESULTS/benchmarks/rules/RULE/w1=..,w2=...tsv."""
+    name = ",".join(f"{w}={{{w}}}" for w in wildcards) or "job"
+    return f"{RESULTS}/benchmarks/rules/{rule}/{name}.tsv"
+
+
 def case_table(name):
     return f"{RESULTS}/fits/{{geometry}}/n{{n}}/{name}.csv"
 
@@ -91,7 +97,7 @@ def all_outputs():
     out += [f"{RESULTS}/truth_check.csv"]
     out += DESIGN_OUTPUTS
     out += table_outputs()
-    return out
+    return out + [f"{RESULTS}/benchmarks/rules.csv"]
 
 
 STUDY_OUTPUTS = [
@@ -181,3 +187,16 @@ def table_outputs():
     out += [f"{RESULTS}/figures/tables/{t}/{f}.{e}" for t in TRUTH_TABLES
             for f in TABLE_ERROR_FIGURES for e in FIGURE_FILES]
     return out
+
+
+# The report's own jobs run after the cost table and cannot be in it.
+REPORT_RULES = ["report", "report_tables", "report_landing", "readme", "rule_costs",
+                "run_benchmarks", "benchmarks"]
+RULE_COSTS = f"{RESULTS}/benchmarks/rules.csv"
+
+
+def costed_outputs():
+    """Every output of the study but the report's: the jobs whose costs the table sums."""
+    report_only = {f"{RESULTS}/report.md", f"{RESULTS}/claims.csv", f"{RESULTS}/report/landing.rst"}
+    report_only |= {f"{RESULTS}/report/tables/{t}.html" for t in REPORT_TABLES} | {RULE_COSTS}
+    return [p for p in all_outputs() if p not in report_only]

@@ -13,6 +13,8 @@ rule design:
     params:
         travel_range=config["travel_range"],
         design=config.get("design"),
+    benchmark:
+        bench("design", "geometry")
     log:
         f"{LOGS}/design/{{geometry}}.log",
     resources:
@@ -40,6 +42,8 @@ rule design_figures:
     params:
         figure_tol=config.get("design", {}).get("figure_tol"),
         labels={g: geometry_label(config, g) for g in GEOMETRIES},
+    benchmark:
+        bench("design_figures")
     log:
         f"{LOGS}/design/figures.log",
     script:

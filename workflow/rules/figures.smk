@@ -23,6 +23,8 @@ rule geometry_figures:
         peers=config["peers"],
         peer_n=PEER_N,
         out_dir=lambda w: f"{RESULTS}/figures/{w.geometry}",
+    benchmark:
+        bench("geometry_figures", "geometry")
     log:
         f"{LOGS}/figures/{{geometry}}.log",
     resources:
@@ -40,6 +42,8 @@ rule paper_figures:
         [f"{RESULTS}/figures/{f}.{e}" for f in FIGURES for e in FIGURE_FILES],
     params:
         out_dir=lambda w, output: str(Path(output[0]).parent),
+    benchmark:
+        bench("paper_figures")
     log:
         f"{LOGS}/figures/paper_figures.log",
     shell:
@@ -62,6 +66,8 @@ rule geometries_figure:
         paper_method=config["paper_method"],
         labels={g: geometry_label(config, g) for g in GEOMETRIES},
         first=PAPER_GEOMETRY,
+    benchmark:
+        bench("geometries_figure")
     log:
         f"{LOGS}/figures/geometries.log",
     script:
@@ -78,6 +84,8 @@ rule corner_figure:
         f"{RESULTS}/figures/{{geometry}}/corner.csv",
     params:
         label=lambda w: geometry_label(config, w.geometry),
+    benchmark:
+        bench("corner_figure", "geometry")
     log:
         f"{LOGS}/figures/{{geometry}}_corner.log",
     script:

@@ -20,6 +20,8 @@ rule fit_case:
         max_iter=config["max_iter"],
         interior=config["interior"],
         paper_method=config["paper_method"],
+    benchmark:
+        bench("fit_case", "geometry", "n")
     log:
         f"{LOGS}/fit_case/{{geometry}}_n{{n}}.log",
     resources:
@@ -35,6 +37,8 @@ rule summary:
         code=step_code("summary"),
     output:
         f"{RESULTS}/summary.csv",
+    benchmark:
+        bench("summary")
     log:
         f"{LOGS}/summary.log",
     script:

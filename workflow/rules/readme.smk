@@ -13,6 +13,8 @@ rule readme:
         figure="docs/readme/fig3_error.png",
         claims="docs/readme/claims.md",
         corner="docs/readme/corner.png",
+    benchmark:
+        bench("readme")
     log:
         "logs/readme.log",
     script:

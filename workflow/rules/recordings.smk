@@ -12,6 +12,8 @@ rule recording:
         f"{RESULTS}/rerun/{{geometry}}_n{{n}}.rrd",
     params:
         paper_method=config["paper_method"],
+    benchmark:
+        bench("recording", "geometry", "n")
     log:
         f"{LOGS}/rerun/{{geometry}}_n{{n}}.log",
     resources:
@@ -28,6 +30,8 @@ rule design_recording:
         code=step_code("design_recording"),
     output:
         f"{RESULTS}/rerun/design/{{geometry}}.rrd",
+    benchmark:
+        bench("design_recording", "geometry")
     log:
         f"{LOGS}/rerun/design_{{geometry}}.log",
     resources:

@@ -18,6 +18,8 @@ rule reference:
         n_points=NS,
         rtol=config["constant_angle_rtol"],
         truth_check_tol=config.get("truth_check", {}),
+    benchmark:
+        bench("reference", "geometry")
     log:
         f"{LOGS}/reference/{{geometry}}.log",
     resources:
@@ -33,6 +35,8 @@ rule truth_check:
         code=step_code("truth_check"),
     output:
         f"{RESULTS}/truth_check.csv",
+    benchmark:
+        bench("truth_check")
     log:
         f"{LOGS}/truth_check.log",
     script:

@@ -7,6 +7,8 @@ rule config_record:
     params:
         config=config,
         overrides=CONFIG_OVERRIDES,
+    benchmark:
+        bench("config_record")
     log:
         f"{LOGS}/config.log",
     script:
@@ -16,6 +18,8 @@ rule config_record:
 rule environment:
     output:
         f"{RESULTS}/environment.json",
+    benchmark:
+        bench("environment")
     log:
         f"{LOGS}/environment.log",
     script:
@@ -46,6 +50,8 @@ rule report:
         config=config,
         overrides=CONFIG_OVERRIDES,
         cases=[[g, n] for g in GEOMETRIES for n in NS],
+    benchmark:
+        bench("report")
     log:
         f"{LOGS}/report.log",
     script:
@@ -54,12 +60,28 @@ rule report:
 
 localrules:
     config_record,
+    rule_costs,
     report_tables,
     report_landing,
     summary,
     paper_figures,
     environment,
     solver_study,
+
+
+rule rule_costs:
+    input:
+        done=costed_outputs(),
+        code=step_code("rule_costs"),
+    output:
+        RULE_COSTS,
+    params:
+        bench_dir=lambda w, output: str(Path(output[0]).parent / "rules"),
+        exclude=REPORT_RULES,
+    log:
+        f"{LOGS}/report/rule_costs.log",
+    script:
+        "../scripts/rule_costs.py"
 
 
 rule report_tables:
@@ -76,6 +98,8 @@ rule report_tables:
     params:
         titles=list(REPORT_TABLES.values()),
         intros=[table_intro(t) for t in REPORT_TABLES],
+    benchmark:
+        bench("report_tables")
     log:
         f"{LOGS}/report/tables.log",
     script:
@@ -90,12 +114,15 @@ rule report_landing:
                  if f != "peers" or config["peers"]],
         captions=[f"{workflow.basedir}/workflow/report/{f}.rst" for f in HEADLINE_FIGURES
                   if f != "peers" or config["peers"]],
+        costs=RULE_COSTS,
         code=step_code("report_landing"),
     output:
         f"{RESULTS}/report/landing.rst",
     params:
         config=config,
         overrides=CONFIG_OVERRIDES,
+    benchmark:
+        bench("report_landing")
     log:
         f"{LOGS}/report/landing.log",
     script:

@@ -16,6 +16,8 @@ rule convergence:
         travel_range=config["travel_range"],
         n_samples=config["convergence"]["samples"],
         interior=config["interior"],
+    benchmark:
+        bench("convergence")
     log:
         f"{LOGS}/studies/convergence.log",
     resources:
@@ -35,6 +37,8 @@ rule robustness:
         extra=[f"{RESULTS}/figures/robustness.pdf", f"{RESULTS}/figures/robustness.csv"],
     params:
         **config["robustness"],
+    benchmark:
+        bench("robustness")
     log:
         f"{LOGS}/studies/robustness.log",
     resources:
@@ -53,6 +57,8 @@ rule solver_study:
         f"{RESULTS}/solver_study.csv",
     params:
         cases=[[g, n] for g in GEOMETRIES for n in NS],
+    benchmark:
+        bench("solver_study")
     log:
         f"{LOGS}/studies/solver_study.log",
     script:
@@ -66,6 +72,8 @@ rule run_benchmarks:
         tests=str(Path(workflow.basedir) / "tests" / "benchmarks"),
     output:
         f"{RESULTS}/benchmarks/benchmarks.json",
+    benchmark:
+        bench("run_benchmarks")
     log:
         f"{LOGS}/studies/benchmarks.log",
     params:
@@ -87,6 +95,8 @@ rule benchmarks:
     output:
         table=f"{RESULTS}/benchmarks.csv",
         figure=multiext(f"{RESULTS}/figures/benchmarks", ".png", ".pdf", ".csv"),
+    benchmark:
+        bench("benchmarks")
     log:
         f"{LOGS}/studies/benchmarks_table.log",
     script:

@@ -22,6 +22,8 @@ rule user_table:
         interior=config["interior"],
     wildcard_constraints:
         table=TABLE_NAMES,
+    benchmark:
+        bench("user_table", "table")
     log:
         f"{LOGS}/tables/{{table}}.log",
     resources:
@@ -56,6 +58,8 @@ rule user_table_figures:
         out_dir=lambda w: f"{RESULTS}/figures/tables/{w.table}",
     wildcard_constraints:
         table=TABLE_NAMES,
+    benchmark:
+        bench("user_table_figures", "table")
     log:
         f"{LOGS}/tables/{{table}}_figures.log",
     script:
@@ -77,6 +81,8 @@ rule user_table_error_figures:
         out_dir=lambda w: f"{RESULTS}/figures/tables/{w.table}",
     wildcard_constraints:
         table=TRUTH_TABLE_NAMES,
+    benchmark:
+        bench("user_table_error_figures", "table")
     log:
         f"{LOGS}/tables/{{table}}_error_figures.log",
     script:
@@ -89,6 +95,8 @@ rule user_tables_check:
         code=step_code("user_tables_check"),
     output:
         report(f"{RESULTS}/tables.csv", category="Tables", caption="../report/tables.rst"),
+    benchmark:
+        bench("user_tables_check")
     log:
         f"{LOGS}/tables/check.log",
     script:

@@ -12,4 +12,5 @@ with job_log(sm.log[0]):
         sm.params.config,
         sm.params.overrides,
         sm.output[0],
+        costs_csv=sm.input.costs,
     )

@@ -252,6 +252,7 @@ def config_mismatch(results, baseline_dir) -> str | None:
     a = yaml.safe_load(got.read_text(encoding="utf-8"))["config"]
     b = yaml.safe_load(want.read_text(encoding="utf-8"))["config"]
     diff = config_differences(a, b)
+    diff.pop("run", None)  # names the output directory only (--config run=NAME)
     if not diff:
         return None
     keys = "; ".join(f"{k} = {v!r} (baseline {_dotted(b, k)!r})" for k, v in diff.items())

@@ -39,6 +39,7 @@ __all__ = [
     "report_landing",
     "report_tables",
     "robustness_study",
+    "rule_costs",
     "solver_study",
     "truth_check",
     "user_table",
@@ -548,17 +549,23 @@ def readme(claims_csv, figure, corner, out_claims, out_figure, out_corner, readm
     path.write_text(readme_block(path.read_text(encoding="utf-8"), table), encoding="utf-8")
 
 
-def report_landing(claims_csv, figures, captions, config, overrides, out_rst):
-    """``report/landing.rst``: the claims, the headline figures with their captions (files)."""
+def report_landing(claims_csv, figures, captions, config, overrides, out_rst, costs_csv=None):
+    """``report/landing.rst``: the claims, the headline figures with their captions (files).
+
+    ``costs_csv``: ``benchmarks/rules.csv``, summed per rule in the provenance section.
+    """
     from quatspline.study.report.html import landing_rst
     from quatspline.study.report.markdown import provenance
+    from quatspline.study.studies.rule_costs import rule_costs_summary
 
     texts = [" ".join(Path(c).read_text().split()) for c in captions]
+    costs = None if costs_csv is None else rule_costs_summary(pd.read_csv(costs_csv))
     landing_rst(
         claims_csv,
         list(zip(figures, texts, strict=True)),
         provenance(config, overrides),
         out_rst,
+        costs=costs,
     )
 
 
@@ -596,3 +603,13 @@ def user_tables_check(check_csvs, out_csv):
     from quatspline.study.studies.user_tables import collect_checks
 
     collect_checks(check_csvs, out_csv)
+
+
+def rule_costs(bench_dir, out_csv, exclude=()):
+    """``benchmarks/rules.csv``: every job's wall and CPU time and memory.
+
+    The report's own jobs (``exclude``) run after it and cannot be in it.
+    """
+    from quatspline.study.studies.rule_costs import rule_costs_table
+
+    write_csv(rule_costs_table(bench_dir, exclude), out_csv)

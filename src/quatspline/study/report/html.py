@@ -108,11 +108,13 @@ def _raw(block: str) -> list[str]:
     return [".. raw:: html", ""] + ["   " + line for line in block.splitlines()] + [""]
 
 
-def landing_rst(claims_csv, figures, provenance: str, out_rst) -> None:
+def landing_rst(claims_csv, figures, provenance: str, out_rst, costs=None) -> None:
     """The landing page's generated part.
 
     ``figures`` is a list of ``(png path, caption)``; ``provenance`` one
-    sentence saying which config and run the results come from.
+    sentence saying which config and run the results come from; ``costs``
+    the per-rule job costs (:func:`quatspline.study.studies.rule_costs.rule_costs_summary`,
+    last row the total), shown under the provenance.
     """
     claims = pd.read_csv(claims_csv)
     counts = claims.verdict.value_counts()
@@ -133,6 +135,21 @@ def landing_rst(claims_csv, figures, provenance: str, out_rst) -> None:
         "",
         provenance.replace("`", "``"),
         "",
+    ]
+    if costs is not None:
+        total = costs.iloc[-1]
+        out += [
+            f"Cost of the run before the report: {int(total.jobs)} jobs, "
+            f"{total.wall_s:.0f} s wall and {total.cpu_s:.0f} s CPU summed over the jobs, "
+            f"at most {total.max_rss_mb:.0f} MB resident per job "
+            "(``results/benchmarks/rules.csv``, Snakemake's benchmark files):",
+            "",
+        ]
+        shown = costs.rename(columns={"wall_s": "wall s", "cpu_s": "CPU s",
+                                      "max_rss_mb": "max RSS MB"})  # fmt: skip
+        out += _raw(table_html(shown.round({"wall s": 1, "CPU s": 1, "max RSS MB": 0})))
+        out += [""]
+    out += [
         "The paper's claims",
         "------------------",
         "",

@@ -1,0 +1,63 @@
+"""What each pipeline job cost: Snakemake's per-job benchmark files as one table.
+
+Every rule writes ``benchmark:`` files ``RESULTS/benchmarks/rules/{rule}/{w=v,...}.tsv``
+(Snakemake's columns: wall time ``s``, ``max_rss`` in MB, ``cpu_time`` in s, ...).
+:func:`rule_costs_table` reads them into ``rule, wildcards, wall_s, cpu_s,
+max_rss_mb``; :func:`rule_costs_summary` sums them per rule. Timings: never
+compared between runs (like ``fit_seconds``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+__all__ = ["COLUMNS", "rule_costs_summary", "rule_costs_table"]
+
+COLUMNS = ["rule", "wildcards", "wall_s", "cpu_s", "max_rss_mb"]
+
+
+def rule_costs_table(bench_dir, exclude=()) -> pd.DataFrame:
+    """One row per job benchmark file under ``bench_dir`` (rules in ``exclude`` left out).
+
+    ``wildcards`` is the file's stem (``geometry=sedan,n=33``; empty for a rule
+    without wildcards). Raises ValueError for a file without Snakemake's columns.
+    """
+    rows = []
+    for path in sorted(Path(bench_dir).glob("*/*.tsv")):
+        rule = path.parent.name
+        if rule in exclude:
+            continue
+        df = pd.read_csv(path, sep="\t")
+        missing = {"s", "cpu_time", "max_rss"} - set(df.columns)
+        if missing or df.empty:
+            raise ValueError(f"{path}: not a Snakemake benchmark file (missing {sorted(missing)})")
+        last = df.iloc[-1]  # one line per repeat; the pipeline runs each job once
+        rss = pd.to_numeric(last["max_rss"], errors="coerce")  # "-" where not measured
+        rows.append(
+            {
+                "rule": rule,
+                "wildcards": "" if path.stem == "job" else path.stem,
+                "wall_s": float(last["s"]),
+                "cpu_s": float(last["cpu_time"]),
+                "max_rss_mb": float(rss),
+            }
+        )
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def rule_costs_summary(table: pd.DataFrame) -> pd.DataFrame:
+    """Per rule: ``jobs``, summed ``wall_s`` and ``cpu_s``, largest ``max_rss_mb``; a total row."""
+    per_rule = (
+        table.groupby("rule", sort=True)
+        .agg(jobs=("rule", "size"), wall_s=("wall_s", "sum"), cpu_s=("cpu_s", "sum"),
+             max_rss_mb=("max_rss_mb", "max"))
+        .reset_index()
+        .sort_values("cpu_s", ascending=False, kind="stable")
+    )  # fmt: skip
+    total = pd.DataFrame(
+        [{"rule": "total", "jobs": len(table), "wall_s": table.wall_s.sum(),
+          "cpu_s": table.cpu_s.sum(), "max_rss_mb": table.max_rss_mb.max()}]
+    )  # fmt: skip
+    return pd.concat([per_rule, total], ignore_index=True)
