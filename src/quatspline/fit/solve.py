@@ -35,7 +35,9 @@ __all__ = ["Solution", "solve"]
 
 # Data steps (rad) above which the shortest-arc Newton is not tried: its links
 # would reach pi almost at once (random rotations); free links go straight on.
-SHORTEST_ARC_STEPS = 0.5 * np.pi
+# Just above 90 degrees, so that steps of exactly 90 degrees (to rounding) take
+# the same path on every machine.
+SHORTEST_ARC_STEPS = 0.5 * np.pi * (1.0 + 1e-9)
 
 
 @dataclass

@@ -60,14 +60,17 @@ TABLES = {
     # bits of every BLAS kernel): such rows are compared by their status only. A
     # fitted curve's residual below CURVE_TOL (1e-12 rad) is round-off; its
     # contraction factor, the 50th root of a ratio of residuals near 1e-14 with
-    # relative round-off up to ~5e-2, is good to ~1e-3.
+    # relative round-off up to ~5e-2, is good to ~1e-3. A fitted curve's step count
+    # sums Newton's stages; where free links continue, their accepted steps are
+    # decided at thresholds (jump, Armijo) on round-off: 21 vs 23 steps measured
+    # between OpenBLAS's Prescott and Haswell kernels (150 deg, ratio 100), hence 25 %.
     "robustness.csv": {
         "keys": ["step_deg", "spacing_ratio", "seed", "solver"],
-        "exact": ["status", "iterations"],
+        "exact": ["status"],
         "skip": [],
         "status": ("status", "converged"),
         "floor": {"residual_rad": 1e-12},
-        "rtols": {"contraction": 1e-3},
+        "rtols": {"contraction": 1e-3, "iterations": 0.25},
     },
     # Truth vs Exudyn: round-off-level differences match while both are within the targets.
     "truth_check.csv": {
@@ -91,7 +94,12 @@ FIGURE_DATA = {
 # Figures compared through their data only: their log axes draw round-off-level
 # errors whose dips move with the CPU's kernels, or (the design figure) a count
 # decided at a threshold (compare_designs).
-DATA_ONLY_FIGURES = ("boundary_conditions.png", "knots.png", "design_points_vs_tolerance.png")
+DATA_ONLY_FIGURES = (
+    "boundary_conditions.png",
+    "knots.png",
+    "design_points_vs_tolerance.png",
+    "robustness.png",  # its cells print the median step counts of the fitted seeds
+)
 #: The design figure's data: see compare_designs.
 DESIGN_FIGURE = "design_points_vs_tolerance.csv"
 #: Relative spread of a design's certified max error between CPUs (measured: 3.7 %
