@@ -37,7 +37,7 @@ def test_command_line_strings_become_the_numbers_the_schema_wants(config):
 @pytest.mark.parametrize(
     "edit,message",
     [
-        ({"foo": 1}, "config key 'foo' is unknown; allowed keys: boundaries, claims,"),
+        ({"foo": 1}, "config key 'foo' is unknown; allowed keys: benchmarks, boundaries, claims,"),
         (
             {"boundaries": ["paper", "periodic"]},
             "config key 'boundaries[1]': 'periodic' is not one of ['paper', 'natural', "

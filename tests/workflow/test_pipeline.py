@@ -274,7 +274,9 @@ def test_every_job_of_the_small_run_has_its_cost(small_run):
     fits = costs[costs.rule == "fit_case"]
     assert set(fits.wildcards) == {f"geometry={g},n={n}" for g in ("hmmwv_front", "sedan")
                                    for n in (13, 33)}  # fmt: skip
-    assert (costs.wall_s > 0).all() and (costs.cpu_s > 0).all()
+    assert (costs.wall_s > 0).all() and (costs.cpu_s >= 0).all()
+    # Every job that runs Python has measurable CPU time (paper_figures only copies files).
+    assert (costs[costs.rule != "paper_figures"].cpu_s > 0).all()
     assert (costs.max_rss_mb < 1000).all()  # the Slurm profile asks for 1000 MB per job
     landing = (small_run / "results" / "report" / "landing.rst").read_text()
     assert f"Cost of the run before the report: {len(costs)} jobs" in landing
