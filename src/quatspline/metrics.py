@@ -14,6 +14,8 @@ joining that interval's two data rotations, the arc taken as a set.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -21,6 +23,7 @@ __all__ = [
     "SWING_SAMPLES",
     "angle_between",
     "arc_distance",
+    "arc_distance_point",
     "curve_swing",
     "rotation_angle",
     "successive_angles",
@@ -115,7 +118,37 @@ def arc_distance(quat_xyzw, start_xyzw, end_xyzw) -> np.ndarray:
     return 2.0 * np.arctan2(np.linalg.norm(rel_v, axis=-1), np.abs(rel_w))
 
 
-def curve_swing(times, data_xyzw, curve, samples: int = SWING_SAMPLES) -> tuple[float, int]:
+def arc_distance_point(q, p, r) -> float:
+    """:func:`arc_distance` of one rotation, on Python floats (sequences of 4, scalar-last).
+
+    The same steps as the array version, for a handful of points where numpy
+    calls would cost more than the arithmetic (a fit's swing check).
+    """
+    c = p[0] * r[0] + p[1] * r[1] + p[2] * r[2] + p[3] * r[3]
+    if c < 0.0:
+        r, c = [-x for x in r], -c
+    e2 = [r[k] - c * p[k] for k in range(4)]
+    s = math.sqrt(e2[0] ** 2 + e2[1] ** 2 + e2[2] ** 2 + e2[3] ** 2)
+    e2 = [x / s for x in e2] if s > 0.0 else [0.0, 0.0, 0.0, 0.0]
+    theta = math.atan2(s, c)
+    a = q[0] * p[0] + q[1] * p[1] + q[2] * p[2] + q[3] * p[3]
+    b = q[0] * e2[0] + q[1] * e2[1] + q[2] * e2[2] + q[3] * e2[3]
+    phi = math.atan2(b, a) % math.pi
+    if phi > theta:
+        far = abs(a * math.cos(theta) + b * math.sin(theta))
+        phi = 0.0 if abs(a) >= far else theta
+    cp, sp = math.cos(phi), math.sin(phi)
+    x = [cp * p[k] + sp * e2[k] for k in range(4)]
+    w = x[0] * q[0] + x[1] * q[1] + x[2] * q[2] + x[3] * q[3]
+    vx = x[3] * q[0] - q[3] * x[0] - (x[1] * q[2] - x[2] * q[1])
+    vy = x[3] * q[1] - q[3] * x[1] - (x[2] * q[0] - x[0] * q[2])
+    vz = x[3] * q[2] - q[3] * x[2] - (x[0] * q[1] - x[1] * q[0])
+    return 2.0 * math.atan2(math.sqrt(vx * vx + vy * vy + vz * vz), abs(w))
+
+
+def curve_swing(
+    times, data_xyzw, curve, samples: int = SWING_SAMPLES, intervals=None
+) -> tuple[float, int]:
     """Largest :func:`arc_distance` of a curve from its data arcs, and its interval.
 
     The curve is sampled at ``samples - 1`` evenly spaced interior points of
@@ -136,6 +169,8 @@ def curve_swing(times, data_xyzw, curve, samples: int = SWING_SAMPLES) -> tuple[
         quaternions (m, 4), scalar-last.
     samples : int
         Subintervals per data interval.
+    intervals : array_like of int, optional
+        Only these intervals ``i`` (default: all).
 
     Returns
     -------
@@ -146,10 +181,11 @@ def curve_swing(times, data_xyzw, curve, samples: int = SWING_SAMPLES) -> tuple[
     """
     t = np.asarray(times, dtype=float)
     data = np.asarray(data_xyzw, dtype=float)
+    idx = np.arange(t.size - 1) if intervals is None else np.asarray(intervals, dtype=int)
     u = np.arange(1, samples) / samples
-    tq = (t[:-1, None] + u[None, :] * np.diff(t)[:, None]).ravel()
-    q = np.asarray(curve(tq), dtype=float).reshape(t.size - 1, samples - 1, 4)
-    dist = arc_distance(q, data[:-1, None, :], data[1:, None, :])
+    tq = (t[idx, None] + u[None, :] * (t[idx + 1] - t[idx])[:, None]).ravel()
+    q = np.asarray(curve(tq), dtype=float).reshape(idx.size, samples - 1, 4)
+    dist = arc_distance(q, data[idx, None, :], data[idx + 1, None, :])
     per_interval = np.max(dist, axis=1)
     worst = int(np.argmax(per_interval))
-    return float(per_interval[worst]), worst
+    return float(per_interval[worst]), int(idx[worst])

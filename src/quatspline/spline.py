@@ -29,7 +29,7 @@ from quatspline.errors import ConvergenceError, CurveWarning
 from quatspline.fit.end_conditions import BOUNDARIES
 from quatspline.fit.interpolation_fast import link_vectors, relative_angles
 from quatspline.fit.solve import solve
-from quatspline.metrics import curve_swing
+from quatspline.metrics import SWING_SAMPLES, arc_distance_point, curve_swing
 from quatspline.rotations import quaternion, validation
 from quatspline.rotations.scipy_rotations import from_unit_quat
 
@@ -264,10 +264,14 @@ class QuaternionBSpline:
                 residual=self.residual,
                 history=self.residual_history,
             )
-        steps = relative_angles(data[:-1], data[1:])
-        limit = max(SWING_WARNING, 0.5 * float(np.max(steps)))
-        if segment.swing_bound(self._coeffs, self._links) > limit and self._swing[0] > limit:
-            swing, interval = self._swing
+        # Only intervals whose bound exceeds the limit can swing past it: sample those.
+        bounds = segment.swing_bounds(self._coeffs, self._links)
+        limit = SWING_WARNING
+        if float(np.max(bounds)) > limit:  # else no need for the data steps
+            limit = max(limit, 0.5 * float(np.max(relative_angles(data[:-1], data[1:]))))
+        suspects = np.flatnonzero(bounds > limit)
+        swing, interval = self._swing_of(suspects.tolist()) if suspects.size else (0.0, 0)
+        if swing > limit:
             warnings.warn(
                 f"the fitted curve swings {swing:.3g} rad ({np.degrees(swing):.0f} degrees) away "
                 f"from the shortest arc between data points {interval} and {interval + 1} "
@@ -354,14 +358,27 @@ class QuaternionBSpline:
         self._set_state(doc["controls"], doc["links"], exact=True)
         return self
 
+    def _quaternions_at(self, tq) -> np.ndarray:
+        """Unit quaternions (m, 4) at times inside the range, the fast path, no checks."""
+        out = np.empty((tq.size, 4))
+        self._fast.evaluate(tq, 0, out)
+        return out
+
+    def _swing_of(self, intervals) -> tuple[float, int]:
+        """:func:`~quatspline.metrics.curve_swing` on a few intervals, on Python floats."""
+        rows, times = self._rows, self._times_list
+        best = (0.0, intervals[0])
+        for i in intervals:
+            p, r = self._data[i].tolist(), self._data[i + 1].tolist()
+            h = times[i + 1] - times[i]
+            for k in range(1, SWING_SAMPLES):
+                q = evaluate_point(rows[i], times[i] + h * k / SWING_SAMPLES, 0)
+                best = max(best, (arc_distance_point(q, p, r), i))
+        return best
+
     @functools.cached_property
     def _swing(self) -> tuple[float, int]:
-        def curve(tq):
-            out = np.empty((tq.size, 4))
-            self._fast.evaluate(tq, 0, out)
-            return out
-
-        return curve_swing(self.times, self._data, curve)
+        return curve_swing(self.times, self._data, self._quaternions_at)
 
     @property
     def max_swing(self) -> float:

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation, Slerp
 
 from quatspline import ConvergenceError, CurveWarning, QuaternionBSpline, angle_between
-from quatspline.basis.segment import swing_bound
+from quatspline.basis.segment import swing_bounds
 from quatspline.metrics import SWING_SAMPLES, arc_distance, curve_swing
 from quatspline.study.studies.robustness import synthetic_path
 
@@ -57,7 +57,7 @@ def test_max_swing_matches_a_dense_sampling(n, seed, step, ratio, boundary):
     # The estimate's samples are among the dense ones: never above; within 1 %.
     assert s.max_swing <= dense + 1e-12
     assert dense - s.max_swing <= 0.01 * dense + 1e-12
-    assert s.max_swing <= swing_bound(s._coeffs, s._links) + 1e-12
+    assert s.max_swing <= float(np.max(swing_bounds(s._coeffs, s._links))) + 1e-12
 
 
 def test_a_curve_that_swings_warns_and_names_the_interval():
@@ -106,3 +106,19 @@ def test_path_following_that_creeps_gives_up_early():
     used = int(creep[0].split(" after ")[1].split(" of ")[0])
     assert used < 0.5 * 10 * 50  # the corrector budget is 10 max_iter
     assert free_links.CREEP_AFTER * 500 <= used
+
+
+@given(seed=st.integers(0, 10**6))
+def test_the_float_arc_distance_is_the_array_one(seed):
+    from quatspline.metrics import arc_distance_point
+
+    q, p, r = Rotation.random(3, random_state=seed).as_quat()
+    assert arc_distance_point(q, p, r) == pytest.approx(float(arc_distance(q, p, r)), abs=1e-15)
+
+
+def test_the_fit_time_swing_check_agrees_with_max_swing():
+    t, r = synthetic_path(33, np.deg2rad(15.0), 100.0, 0)
+    with pytest.warns(CurveWarning):
+        s = QuaternionBSpline(t, r)
+    swing, interval = s._swing_of(list(range(len(t) - 1)))
+    assert (swing, interval) == pytest.approx(s._swing, abs=1e-15)

@@ -143,8 +143,8 @@ def to_space_frame(quat, derivs):
     return out
 
 
-def swing_bound(coeffs, links) -> float:
-    """An upper bound (rad) of the curve's distance from its data arcs, from the links, O(n).
+def swing_bounds(coeffs, links) -> np.ndarray:
+    """Upper bounds (rad, per segment) of the curve's distance from its data arcs, O(n).
 
     On segment i the curve is ``q_{i-1} prod_m exp(beta_m(t) w_{i+m})`` with
     nondecreasing cumulative basis ``beta_m``; by the triangle inequality of
@@ -152,9 +152,9 @@ def swing_bound(coeffs, links) -> float:
     ``sum_m (beta_m(t) - beta_m(T_i)) |w_{i+m}|`` and to ``Q_{i+1}`` the rest
     of ``D_i = sum_m (beta_m(T_{i+1}) - beta_m(T_i)) |w_{i+m}|``, so its
     distance to the shortest arc between them is at most ``D_i / 2``.
-    ``coeffs`` (n - 1, 3, 4) as :func:`basis_derivatives`, ``links`` (n + 1, 3).
+    ``coeffs`` (n - 1, 3, 4) as :func:`basis_derivatives`, ``links`` (n + 1, 3);
+    returns ``D_i / 2``, shape (n - 1,).
     """
     rise = coeffs[:, :, 1:].sum(axis=2)  # beta_m(T_{i+1}) - beta_m(T_i)
     norms = np.sqrt(quaternion.dot3(links, links))
-    windows = np.lib.stride_tricks.sliding_window_view(norms, 3)
-    return 0.5 * float(np.max(np.sum(rise * windows, axis=1)))
+    return 0.5 * (rise[:, 0] * norms[:-2] + rise[:, 1] * norms[1:-1] + rise[:, 2] * norms[2:])
