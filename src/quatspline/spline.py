@@ -366,13 +366,14 @@ class QuaternionBSpline:
 
     def _swing_of(self, intervals) -> tuple[float, int]:
         """:func:`~quatspline.metrics.curve_swing` on a few intervals, on Python floats."""
-        rows, times = self._rows, self._times_list
+        # Only these segments' rows as floats (the whole table would cost O(n)).
+        rows = point_rows(self._fast, intervals)
+        ends = self._data[intervals].tolist(), self._data[np.add(intervals, 1)].tolist()
+        starts, stops = self.times[intervals].tolist(), self.times[np.add(intervals, 1)].tolist()
         best = (0.0, intervals[0])
-        for i in intervals:
-            p, r = self._data[i].tolist(), self._data[i + 1].tolist()
-            h = times[i + 1] - times[i]
+        for i, g, p, r, t0, t1 in zip(intervals, rows, *ends, starts, stops, strict=True):
             for k in range(1, SWING_SAMPLES):
-                q = evaluate_point(rows[i], times[i] + h * k / SWING_SAMPLES, 0)
+                q = evaluate_point(g, t0 + (t1 - t0) * k / SWING_SAMPLES, 0)
                 best = max(best, (arc_distance_point(q, p, r), i))
         return best
 

@@ -254,9 +254,9 @@ def _sin_cos(y):
     return t, t2
 
 
-def point_rows(table):
-    """The segment table as a list of row lists (Python floats), for :func:`evaluate_point`."""
-    return table._table.tolist()
+def point_rows(table, segments=None):
+    """The segment table (or its ``segments``) as row lists of floats (:func:`evaluate_point`)."""
+    return (table._table if segments is None else table._table[segments]).tolist()
 
 
 def evaluate_point(g, t, order):
