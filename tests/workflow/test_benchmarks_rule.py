@@ -11,7 +11,7 @@ def test_benchmarks_rule_runs_and_reads_every_benchmark(tmp_path):
     work = make_workdir(tmp_path, benchmarks={"max_time": 0.001, "min_rounds": 1})
     snakemake("--cores", "2", "benchmarks", cwd=work)
     table = pd.read_csv(work / "results" / "benchmarks.csv")
-    assert {"evaluate", "fit", "design"} <= set(table.group)
+    assert {"evaluate", "fit", "design", "refusal"} <= set(table.group)
     assert (table.median_s > 0).all() and (table.rounds >= 1).all()
     design = table[table.group == "design"]
     assert len(design) == 6 and (design.n >= 4).all() and design.ratio_vs_scipy.isna().all()

@@ -30,6 +30,7 @@ GROUPS = {
     "point_rotation": "query times per call",
     "point_rate": "query times per call",
     "design": "table points designed",
+    "refusal": "data points (no tame curve: the time to refuse)",
 }
 COLUMNS = ["group", "method", "n", "median_s", "min_s", "rounds", "ratio_vs_scipy"]
 # One colour per method (numpy-path twins share it) across the panels, in the
