@@ -146,9 +146,7 @@ def arc_distance_point(q, p, r) -> float:
     return 2.0 * math.atan2(math.sqrt(vx * vx + vy * vy + vz * vz), abs(w))
 
 
-def curve_swing(
-    times, data_xyzw, curve, samples: int = SWING_SAMPLES, intervals=None
-) -> tuple[float, int]:
+def curve_swing(times, data_xyzw, curve, samples: int = SWING_SAMPLES) -> tuple[float, int]:
     """Largest :func:`arc_distance` of a curve from its data arcs, and its interval.
 
     The curve is sampled at ``samples - 1`` evenly spaced interior points of
@@ -169,8 +167,6 @@ def curve_swing(
         quaternions (m, 4), scalar-last.
     samples : int
         Subintervals per data interval.
-    intervals : array_like of int, optional
-        Only these intervals ``i`` (default: all).
 
     Returns
     -------
@@ -181,11 +177,10 @@ def curve_swing(
     """
     t = np.asarray(times, dtype=float)
     data = np.asarray(data_xyzw, dtype=float)
-    idx = np.arange(t.size - 1) if intervals is None else np.asarray(intervals, dtype=int)
     u = np.arange(1, samples) / samples
-    tq = (t[idx, None] + u[None, :] * (t[idx + 1] - t[idx])[:, None]).ravel()
-    q = np.asarray(curve(tq), dtype=float).reshape(idx.size, samples - 1, 4)
-    dist = arc_distance(q, data[idx, None, :], data[idx + 1, None, :])
+    tq = (t[:-1, None] + u[None, :] * np.diff(t)[:, None]).ravel()
+    q = np.asarray(curve(tq), dtype=float).reshape(t.size - 1, samples - 1, 4)
+    dist = arc_distance(q, data[:-1, None, :], data[1:, None, :])
     per_interval = np.max(dist, axis=1)
     worst = int(np.argmax(per_interval))
-    return float(per_interval[worst]), int(idx[worst])
+    return float(per_interval[worst]), worst

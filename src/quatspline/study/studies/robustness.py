@@ -220,8 +220,9 @@ def robustness_table(
     (:func:`synthetic_path`) is fitted with ``"fixed-point"`` (at most
     ``max_iter_fixed`` sweeps), ``"newton"`` (default step limit), paper
     end conditions, and scipy's ``"RotationSpline"``. The defaults (n = 12,
-    two seeds) take about 80 s on a busy 2-core box, mostly Newton's path
-    following on the cases where no curve is found (spacing ratio 100). The
+    two seeds) take about 25 s on a 2-core box (``results/benchmarks/rules.csv``),
+    mostly Newton's path following on the cases where no curve is found
+    (spacing ratio 100). The
     converged region of eq. (14) does not depend on ``n`` (checked for n =
     10, 20, 40), since the path's per-step shape does not.
 
