@@ -1,7 +1,9 @@
 """Time to refuse where no tame curve exists (issue #20's target: well under a second, n <= 100).
 
 The three cases of the issue: 12 points of ``synthetic_path`` with 15 and 45 degree
-steps on alternating knots of spacing ratio 100, and 170 degrees at ratio 10.
+steps on alternating knots of spacing ratio 100, and 170 degrees at ratio 10; and
+the same paths with 100 points. One warm-up round first (numba's cache is loaded
+once per process).
 Run with ``pytest tests/benchmarks --benchmark-only``.
 """
 
@@ -14,16 +16,17 @@ from quatspline.study.studies.robustness import synthetic_path
 CASES = [(15.0, 100.0, 0), (45.0, 100.0, 0), (170.0, 10.0, 1)]
 
 
+@pytest.mark.parametrize("n", [12, 100])
 @pytest.mark.parametrize("boundary", ["paper", "not-a-knot"])
 @pytest.mark.parametrize(("step_deg", "ratio", "seed"), CASES)
-def test_bench_refusal(benchmark, step_deg, ratio, seed, boundary):
-    t, r = synthetic_path(12, np.deg2rad(step_deg), ratio, seed)
+def test_bench_refusal(benchmark, step_deg, ratio, seed, boundary, n):
+    t, r = synthetic_path(n, np.deg2rad(step_deg), ratio, seed)
 
     def refuse():
         with pytest.raises(ConvergenceError, match=f"knot spacing ratio {ratio:g} "):
             QuaternionBSpline(t, r, boundary=boundary)
 
-    benchmark.pedantic(refuse, rounds=1, iterations=1)
+    benchmark.pedantic(refuse, rounds=3, iterations=1, warmup_rounds=1)
     benchmark.extra_info.update(
         kind="refusal", method=f"{step_deg:g} deg, ratio {ratio:g}, {boundary}", n=len(t)
     )

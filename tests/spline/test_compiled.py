@@ -91,8 +91,8 @@ def test_fixed_point_same_curve(n, seed, step):
 
 def test_failed_compiled_newton_falls_back(monkeypatch):
     # Large steps on graded knots: the shortest-arc Newton reaches a link near pi
-    # (compiled status LINK_NEAR_PI); the numpy path reports it and the free-link
-    # solver takes over. The compiled path must end with the same curve.
+    # (compiled status LINK_NEAR_PI) and raises the numpy path's error from its own
+    # steps; the free-link solver takes over. Both paths: the same steps, the same curve.
     t, r = smooth_path(8, seed=5, step=1.0, ratio=20)
     kernels = compiled.kernels()
     statuses = []
@@ -106,8 +106,9 @@ def test_failed_compiled_newton_falls_back(monkeypatch):
     monkeypatch.setattr(kernels, "newton", spy)
     fast, ref = _both(t, r, boundary="not-a-knot")
     assert statuses == [kernels.LINK_NEAR_PI]
+    assert fast.iterations == ref.iterations
     assert np.max(relative_angles(fast._controls, ref._controls)) <= SAME_CURVE
-    assert np.array_equal(fast.links, ref.links)
+    np.testing.assert_allclose(fast.links, ref.links, rtol=0, atol=SAME_CURVE)
 
 
 @pytest.mark.parametrize("seed,step,reason", [(0, 1.6, "diverged"), (5, 1.2, "stalled")])

@@ -5,11 +5,14 @@ fixed-point solves of :mod:`quatspline.fit` run through
 :mod:`quatspline.fit.compiled_kernels`: the same equations, steps and stopping
 rules, as compiled loops. Without numba, or with the environment variable
 ``QUATSPLINE_COMPILED=0``, the numpy reference paths run. Both give the same
-curves to rounding (tested). A compiled Newton solve that fails (a link near
-pi, a singular or stagnating step) is rerun on the numpy path, which raises
-the documented :class:`~quatspline.errors.ConvergenceError` (or hands over to
-the free-link solver); a failed fixed point raises the same error as the
-numpy path from the compiled history.
+curves to rounding (tested). A compiled Newton solve whose step reaches a
+link near pi raises the numpy path's :class:`~quatspline.errors.ConvergenceError`
+from its own steps (the free-link solver takes over); one that fails otherwise
+(a singular or stagnating step) is rerun on the numpy path, which raises the
+documented error. The free-link Newton
+(:mod:`quatspline.fit.free_links_kernels`) runs compiled in every stage of
+the free-link solver. A failed fixed point raises the same error as the numpy
+path from the compiled history.
 
 numba is imported at the first solve, never by ``import quatspline``. The
 compiled code is cached on disk (numba's ``cache=True``), so only the first
@@ -23,7 +26,7 @@ import os
 
 import numpy as np
 
-__all__ = ["enabled", "kernels", "newton_arguments"]
+__all__ = ["enabled", "free_link_kernels", "kernels", "newton_arguments"]
 
 ENV = "QUATSPLINE_COMPILED"
 _KINDS = {"paper": 0, "natural": 1, "clamped": 2, "not-a-knot": 3}
@@ -36,6 +39,22 @@ def _load():
     except ImportError:  # numba not installed
         return None
     return compiled_kernels
+
+
+@functools.cache
+def _load_free_links():
+    try:
+        from quatspline.fit import free_links_kernels
+    except ImportError:
+        return None
+    return free_links_kernels
+
+
+def free_link_kernels():
+    """The compiled free-link Newton module, or None (as :func:`kernels`)."""
+    if os.environ.get(ENV, "1").strip() == "0":
+        return None
+    return _load_free_links()
 
 
 def kernels():

@@ -25,8 +25,12 @@ change the Newton step since ``J_r(r) r = r``)::
     d e_c = -R(D_c)^T x_{c-1} + x_c - R(M_c)^T J_r(w_c) dw_c
     d r_i = R(AB)^T x_{i-1} + R(B)^T a_i J_r(a_i w_i) dw_i + b_i J_r(b_i w_{i+1}) dw_{i+1}
 
-The system is block banded (sparse LU, O(n) per step). Globalisation:
-Armijo backtracking on ``|f|^2``; where plain Newton from the data guess
+The system is block banded (sparse LU, O(n) per step; banded LU in the
+compiled Newton, :mod:`quatspline.fit.free_links_kernels`). Globalisation:
+Armijo backtracking on ``|f|^2``; where no step decreases it, an iterate that
+interpolates to ``tol`` and meets every equation to ``ROUNDING_FLOOR * tol``
+is at its rounding floor and accepted (the consistency residuals round at
+``|w_c| eps``: links of tens of rad cannot reach 1e-14). Where plain Newton from the data guess
 stalls, path following in ``lambda``: the data steps are scaled by
 ``lambda`` along their geodesics and the solution is continued from
 ``lambda = 0`` (all data equal, links zero) to 1, warm-starting each
@@ -41,14 +45,17 @@ assembly and are read together.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.sparse import csc_matrix
 from scipy.sparse.linalg import splu
 
+from quatspline.fit import compiled
 from quatspline.fit.end_conditions import EndCondition
-from quatspline.rotations import quaternion
+from quatspline.fit.newton import ROUNDING_FLOOR
+from quatspline.rotations import quaternion, quaternion_floats
 
 __all__ = ["FreeLinkResult", "solve", "initial_state", "geodesic_scaled"]
 
@@ -111,12 +118,32 @@ def initial_state(data):
 def geodesic_scaled(data, lam):
     """Data with every shortest-arc step scaled by ``lam`` along its geodesic."""
     steps = quaternion.log(quaternion.mul(quaternion.conj(data[:-1]), data[1:]))
-    out = np.empty_like(data)
-    out[0] = data[0]
-    factors = quaternion.exp(steps, lam)
-    for i in range(1, data.shape[0]):  # a cumulative product over the data points
-        out[i] = quaternion.mul(out[i - 1], factors[i - 1])
-    return out
+    factors = quaternion.exp(steps, lam).tolist()
+    rows = [tuple(data[0].tolist())]
+    for f in factors:  # a cumulative product over the data points, on Python floats
+        rows.append(quaternion_floats.mul(rows[-1], f))
+    return np.array(rows)
+
+
+@functools.lru_cache(maxsize=64)
+def _band_layout(n, k):
+    """(lower, upper, start row, end row) of the compiled Newton's band; ``k`` end links.
+
+    The end conditions' rows sit beside the links they constrain
+    (:func:`quatspline.fit.free_links_kernels._row`); the bandwidths follow from
+    the block pattern of :class:`_System`.
+    """
+    size = 6 * n + 9
+    start_at = min(3 * k, 6 * n)
+    end_at = max(start_at + 3, size - 6 - 3 * k) if k else size - 3
+    row = compiled.free_link_kernels()._row
+    moved = np.array([row(r, start_at, end_at, size) for r in range(size)])
+    kind = {0: "paper", 3: "natural", 4: "not-a-knot"}[k]
+    probe = _System(np.zeros((n, 4)), None, None, *(
+        EndCondition(kind, side, None, None) for side in ("start", "end")))  # fmt: skip
+    probe._structure()
+    rows, cols = moved[probe._rows], probe._cols
+    return int(np.max(rows - cols)), int(np.max(cols - rows)), start_at, end_at
 
 
 class _System:
@@ -128,7 +155,26 @@ class _System:
         n = data.shape[0]
         self.n = n
         self.size = 6 * n + 9
-        self._structure()
+        self._rows = None  # the sparse structure, built by the numpy Jacobian
+
+    @functools.cached_property
+    def arrays(self):
+        """Data, ``a`` and ``b`` as contiguous float arrays (the compiled Newton's)."""
+        return tuple(np.ascontiguousarray(x, dtype=float) for x in (self.data, self.a, self.b))
+
+    @functools.cached_property
+    def compiled_arguments(self):
+        """End conditions and bandwidths for :func:`quatspline.fit.free_links_kernels.newton`."""
+        start, end = self.start, self.end
+        if isinstance(start, Blend):
+            first = compiled.newton_arguments(start.first, end.first)
+            second = compiled.newton_arguments(start.second, end.second)
+            mu = float(start.mu)
+        else:
+            first = second = compiled.newton_arguments(start, end)
+            mu = 0.0
+        k = 0 if start.kind == "paper" else start.link_width
+        return first, second, mu, _band_layout(self.n, k)
 
     # Column of x_c (c = -1..n) and of dw_c (c = 0..n); rows: start 0..2,
     # e_c at 3 + 6c, r_i at 6 + 6i, end at 6n + 6.
@@ -241,6 +287,8 @@ class _System:
             _rot_t(eb) @ (a[:, None, None] * _jr(w[:-1] * a[:, None])),
             b[:, None, None] * _jr(w[1:] * b[:, None]),
         ]
+        if self._rows is None:
+            self._structure()
         flat = [v.reshape(-1) for v in vals]
         # e_{-1} has no x_{-2}: block family 0 at c = 0 refers to x_{-1} (col 0): valid.
         for cond in (self.start, self.end):
@@ -341,15 +389,46 @@ def _max_norm(v):
     return float(np.sqrt(np.max(np.sum(v * v, axis=-1)))) if v.size else 0.0
 
 
+_REASONS = {
+    1: "the residual is not finite",
+    2: "singular Jacobian (the banded LU met a zero pivot)",
+    3: "the Newton step is not finite (ill-conditioned Jacobian)",
+    4: "no step along the Newton direction decreases the residual",
+}
+
+
 def _newton(system, data, q, w, tol, max_iter, history, peak=None):
     """Damped Newton from (q, w); returns (q, w, converged, reason).
 
     ``peak``: a one-element list, the running maximum of ``|w_c|`` (rad) over
-    the accepted iterates, updated in place.
+    the accepted iterates, updated in place. Runs compiled
+    (:mod:`quatspline.fit.free_links_kernels`) where numba is available, else
+    :func:`_newton_numpy`: the same steps and stopping rules.
     """
+    kernels = compiled.free_link_kernels()
+    if kernels is None:
+        return _newton_numpy(system, data, q, w, tol, max_iter, history, peak)
+    first, second, mu, band = system.compiled_arguments
+    status, q, w, hist, top = kernels.newton(
+        np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(w, dtype=float),
+        *system.arrays, first, second, mu, band, float(tol), int(max_iter),
+        0.0 if peak is None else float(peak[0]), ROUNDING_FLOOR,
+    )  # fmt: skip
+    history.extend(hist.tolist())
+    if peak is not None:
+        peak[0] = top
+    if status == kernels.OK:
+        return q, w, True, ""
+    if status == kernels.MAX_ITER:
+        return q, w, False, f"step limit {max_iter} reached"
+    return q, w, False, _REASONS[status]
+
+
+def _newton_numpy(system, data, q, w, tol, max_iter, history, peak=None):
+    """The reference (numpy) :func:`_newton`: sparse LU, Armijo backtracking."""
     parts = system.residuals(data, q, w)
     f = system.vector(parts)
-    meas, _ = system.measure(q, w, parts)
+    meas, interp = system.measure(q, w, parts)
     history.append(meas)
     for _ in range(max_iter):
         if meas <= tol:
@@ -372,12 +451,14 @@ def _newton(system, data, q, w, tol, max_iter, history, peak=None):
                 break
             alpha *= 0.5
         else:
+            if interp <= tol and meas <= ROUNDING_FLOOR * tol:  # at its rounding floor
+                return q, w, True, ""
             return q, w, False, "no step along the Newton direction decreases the residual"
         q, w, parts, f = qt, wt, pt, ft
         q = q / np.sqrt(np.sum(q * q, axis=1))[:, None]
         if peak is not None:
             peak[0] = max(peak[0], _max_norm(w))
-        meas, _ = system.measure(q, w, parts)
+        meas, interp = system.measure(q, w, parts)
         history.append(meas)
     return q, w, meas <= tol, "" if meas <= tol else f"step limit {max_iter} reached"
 

@@ -277,7 +277,20 @@ def newton_compiled(controls, data, a, b, start: EndCondition, end: EndCondition
         compiled.newton_arguments(start, end), _bandwidth(start, end, m), float(tol),
         int(max_iter), MAX_LINK_ANGLE, ROUNDING_FLOOR,
     )  # fmt: skip
+    if status == kernels.LINK_NEAR_PI:  # the same steps as the numpy path: its error
+        raise link_near_pi(int(it), hist.tolist())
     return SolveResult(q, int(it), hist.tolist()) if status == kernels.OK else None
+
+
+def link_near_pi(steps, history):
+    """The :class:`ConvergenceError` of a step whose links reach :data:`MAX_LINK_ANGLE`."""
+    return ConvergenceError(
+        f"a step between neighbouring control points neared pi after {steps} "
+        "Newton steps: the curve needs links beyond the shortest arc",
+        iterations=steps,
+        residual=history[-1],
+        history=history,
+    )
 
 
 def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, max_iter):
@@ -342,13 +355,7 @@ def newton(controls, data, a, b, start: EndCondition, end: EndCondition, tol, ma
         for _ in range(30):
             trial = fit.state(interpolation_fast.step_controls(state.qc, dx, step))
             if not trial.links_ok(MAX_LINK_ANGLE):
-                raise ConvergenceError(
-                    f"a step between neighbouring control points neared pi after {it - 1} "
-                    "Newton steps: the curve needs links beyond the shortest arc",
-                    iterations=it - 1,
-                    residual=history[-1],
-                    history=history,
-                )
+                raise link_near_pi(it - 1, history)
             ends_trial = end_rows.evaluate(trial.qc.T)
             f_trial = _residual_from_state(trial, start, end, ends_trial)
             if _norm(f_trial) < norm0:

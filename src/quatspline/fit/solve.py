@@ -105,11 +105,12 @@ def solve(data, coeffs, h, boundary, solver, rates, tol, max_iter) -> Solution:
     else:
         # Initial guess q_c = Q_c with the paper's end controls (what scipy assumes).
         guess = np.concatenate([q_start[None], data, q_end[None]])
-        result = newton_compiled(guess, data, a, b, start, end, tol, max_iter)
-        if result is not None:
-            return Solution(result.controls, None, result.iterations, result.history)
         try:
-            result = newton(guess, data, a, b, start, end, tol, max_iter)
+            # Compiled first; where it fails other than at a link near pi (raised
+            # as the numpy path would), the numpy path reruns and raises its error.
+            result = newton_compiled(guess, data, a, b, start, end, tol, max_iter)
+            if result is None:
+                result = newton(guess, data, a, b, start, end, tol, max_iter)
             return Solution(result.controls, None, result.iterations, result.history)
         except ConvergenceError as err:
             first = err
