@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from quatspline.metrics import rotation_angle
+from quatspline.rotations.quaternion import cross3
 
 __all__ = ["Certificate", "certify_max_error", "error_along"]
 
@@ -77,7 +78,7 @@ def _errors(spline, source, travel: np.ndarray) -> np.ndarray:
     # relative quaternion conj(a) * b, scalar-last; only its angle is needed
     a, b = q_spline, q_source
     w = np.sum(a * b, axis=1)
-    v = a[:, 3:4] * b[:, :3] - b[:, 3:4] * a[:, :3] - np.cross(a[:, :3], b[:, :3])
+    v = a[:, 3:4] * b[:, :3] - b[:, 3:4] * a[:, :3] - cross3(a[:, :3], b[:, :3])
     return rotation_angle(np.column_stack([v, w]))
 
 

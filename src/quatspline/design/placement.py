@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from quatspline.metrics import rotation_angle
+from quatspline.rotations.quaternion import cross3
 from quatspline.suspension.sampling import equal_angle_step
 
 __all__ = [
@@ -37,7 +38,7 @@ __all__ = [
 def _relative(qa: np.ndarray, qb: np.ndarray) -> np.ndarray:
     """Scalar-last quaternions ``conj(a) * b``."""
     w = np.sum(qa * qb, axis=-1)
-    v = qa[..., 3:4] * qb[..., :3] - qb[..., 3:4] * qa[..., :3] - np.cross(qa[..., :3], qb[..., :3])
+    v = qa[..., 3:4] * qb[..., :3] - qb[..., 3:4] * qa[..., :3] - cross3(qa[..., :3], qb[..., :3])
     return np.concatenate([v, w[..., None]], axis=-1)
 
 

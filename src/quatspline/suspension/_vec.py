@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from quatspline.rotations.quaternion import cross3 as cross  # np.cross's products, no overhead
+
 
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise dot product."""
@@ -46,7 +48,7 @@ def trilaterate(p1, p2, p3, r1, r2, r3, sign):
     t = d13 - i[..., None] * ex
     j = norm(t)
     ey = t / j[..., None]
-    ez = np.cross(ex, ey)
+    ez = cross(ex, ey)
     x = (r1 * r1 - r2 * r2 + d * d) / (2.0 * d)
     y = (r1 * r1 - r3 * r3 + i * i + j * j - 2.0 * i * x) / (2.0 * j)
     h2 = r1 * r1 - x * x - y * y
@@ -82,7 +84,7 @@ def sphere_point_rates(p, centres, d_centres, dd_centres=None, d_half_r2=None, d
     dd_half_r2 = (0.0, 0.0, 0.0) if dd_half_r2 is None else dd_half_r2
     # Cramer's rule: J^-1 has columns r2 x r3, r3 x r1, r1 x r2 over det(J). Unlike
     # np.linalg.solve it never raises; a singular (tangent) row gives inf/nan.
-    adj = (np.cross(rows[1], rows[2]), np.cross(rows[2], rows[0]), np.cross(rows[0], rows[1]))
+    adj = (cross(rows[1], rows[2]), cross(rows[2], rows[0]), cross(rows[0], rows[1]))
     with np.errstate(divide="ignore", invalid="ignore"):
         inv_det = 1.0 / dot(rows[0], adj[0])
 
@@ -110,9 +112,9 @@ def frame(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     ``e1 = a/|a|``, ``e3 = (a x b)/|a x b|``, ``e2 = e3 x e1``; shape (n, 3, 3).
     """
     e1 = a / norm(a)[..., None]
-    c = np.cross(a, b)
+    c = cross(a, b)
     e3 = c / norm(c)[..., None]
-    e2 = np.cross(e3, e1)
+    e2 = cross(e3, e1)
     return np.stack([e1, e2, e3], axis=-1)
 
 
@@ -143,8 +145,8 @@ def rigid_rates(a, b, da, db, dda=None, ddb=None):
         ``|sym(A' A^-1)|`` (Frobenius): zero for an exactly rigid motion; a
         self-check of the point rates.
     """
-    c = np.cross(a, b)
-    inv_rows = (np.cross(b, c), np.cross(c, a), c)
+    c = cross(a, b)
+    inv_rows = (cross(b, c), cross(c, a), c)
     c2 = dot(c, c)
 
     def times_inv(cols):
@@ -153,14 +155,14 @@ def rigid_rates(a, b, da, db, dda=None, ddb=None):
             / (c2[..., None, None])
         )
 
-    dc = np.cross(da, b) + np.cross(a, db)
+    dc = cross(da, b) + cross(a, db)
     m1 = times_inv((da, db, dc))
     w = vee_of_skew_part(m1)
     sym = 0.5 * (m1 + np.swapaxes(m1, -1, -2))
     asym = np.sqrt(np.einsum("...ij,...ij->...", sym, sym))
     if dda is None:
         return w, None, asym
-    ddc = np.cross(dda, b) + 2.0 * np.cross(da, db) + np.cross(a, ddb)
+    ddc = cross(dda, b) + 2.0 * cross(da, db) + cross(a, ddb)
     return w, vee_of_skew_part(times_inv((dda, ddb, ddc))), asym
 
 

@@ -72,7 +72,7 @@ def lower_arm_circle(gx: dict):
     u = ux / np.sqrt(np.dot(ux, ux))
     rx = gx["lower_ball_joint"] - gx["lower_arm_front"]
     r_perp = rx - np.dot(rx, u) * u
-    return u, r_perp, np.cross(u, r_perp), gx["lower_ball_joint"]
+    return u, r_perp, _vec.cross(u, r_perp), gx["lower_ball_joint"]
 
 
 def check_nondegenerate(geometry: Geometry, pairs, arms) -> float:
@@ -103,7 +103,7 @@ def check_nondegenerate(geometry: Geometry, pairs, arms) -> float:
 
 
 def _signed_height(p, c1, c2, c3) -> float:
-    n = np.cross(c2 - c1, c3 - c1)
+    n = _vec.cross(c2 - c1, c3 - c1)
     return float(np.dot(p - c1, n) / np.linalg.norm(n))
 
 
@@ -142,7 +142,7 @@ class ClosedFormChain:
         )
         a0 = g["upper_ball_joint"] - g["lower_ball_joint"]
         b0 = g["tie_rod_outer"] - g["lower_ball_joint"]
-        if np.linalg.norm(np.cross(a0, b0)) <= _TANGENT * np.linalg.norm(a0) * np.linalg.norm(b0):
+        if np.linalg.norm(_vec.cross(a0, b0)) <= _TANGENT * np.linalg.norm(a0) * np.linalg.norm(b0):
             raise ValueError(
                 f"geometry {name!r}: degenerate, lower_ball_joint, upper_ball_joint and "
                 "tie_rod_outer are collinear (upright orientation undefined)"
@@ -187,7 +187,7 @@ class ClosedFormChain:
 
     def _branch(self, point, centres, g, tol, tangent_msg) -> float:
         c1, c2, c3 = (g[c] for c in centres)
-        n = np.linalg.norm(np.cross(c2 - c1, c3 - c1))
+        n = np.linalg.norm(_vec.cross(c2 - c1, c3 - c1))
         if n <= tol * max(np.linalg.norm(c2 - c1), np.linalg.norm(c3 - c1)):
             raise ValueError(
                 f"geometry {self.geometry.name!r}: degenerate, sphere centres "
@@ -243,7 +243,7 @@ class ClosedFormChain:
             quat=_vec.quat_from_matrix(mat),
             h2_u=h2u / self.r_u[0] ** 2,
             h2_t=h2t / self.r_t[0] ** 2,
-            sin_ab=_vec.norm(np.cross(a, b)) / (_vec.norm(a) * _vec.norm(b)),
+            sin_ab=_vec.norm(_vec.cross(a, b)) / (_vec.norm(a) * _vec.norm(b)),
             travel=wc[:, 2] - self.wheel0[2],
         )
         if order < 1:
@@ -263,13 +263,13 @@ class ClosedFormChain:
         ddb = None if ddl is None else ddt - ddl
         with np.errstate(invalid="ignore", over="ignore"):
             w, al, asym = _vec.rigid_rates(a, b, da, db, dda, ddb)
-            dwc = dl + np.cross(w, lw)
+            dwc = dl + _vec.cross(w, lw)
         out.d_lower_ball_joint, out.d_upper_ball_joint, out.d_tie_rod_outer = dl, du, dt
         out.d_wheel_center, out.omega, out.asym, out.d_travel = dwc, w, asym, dwc[:, 2]
         if order < 2:
             return out
         with np.errstate(invalid="ignore", over="ignore"):
-            ddwc = ddl + np.cross(al, lw) + np.cross(w, np.cross(w, lw))
+            ddwc = ddl + _vec.cross(al, lw) + _vec.cross(w, _vec.cross(w, lw))
         out.dd_lower_ball_joint, out.dd_upper_ball_joint, out.dd_tie_rod_outer = ddl, ddu, ddt
         out.dd_wheel_center, out.alpha, out.dd_travel = ddwc, al, ddwc[:, 2]
         return out

@@ -124,7 +124,7 @@ class MacPhersonChain:
         self.scale2 = np.dot(self.top - self.l0, self.top - self.l0)
 
         c1, c2, c3 = (g[k] for k in ("lower_ball_joint", "strut_top", "tie_rod_inner"))
-        n = np.cross(c2 - c1, c3 - c1)
+        n = _vec.cross(c2 - c1, c3 - c1)
         if np.linalg.norm(n) <= tol * max(np.linalg.norm(c2 - c1), np.linalg.norm(c3 - c1)):
             raise ValueError(
                 f"geometry {name!r}: degenerate, lower_ball_joint, strut_top and tie_rod_inner "
@@ -139,7 +139,7 @@ class MacPhersonChain:
         self.sign_t = float(np.sign(height))
         a0 = g["strut_top"] - g["lower_ball_joint"]
         b0 = g["tie_rod_outer"] - g["lower_ball_joint"]
-        if np.linalg.norm(np.cross(a0, b0)) <= _TANGENT * np.linalg.norm(a0) * np.linalg.norm(b0):
+        if np.linalg.norm(_vec.cross(a0, b0)) <= _TANGENT * np.linalg.norm(a0) * np.linalg.norm(b0):
             raise ValueError(
                 f"geometry {name!r}: degenerate, lower_ball_joint, strut_top and tie_rod_outer "
                 "are collinear (upright orientation undefined)"
@@ -183,7 +183,7 @@ class MacPhersonChain:
             strut_length=t,
             h2_u=t2 / self.scale2,
             h2_t=h2t / self.r_lt**2,
-            sin_ab=_vec.norm(np.cross(a, b)) / (_vec.norm(a) * _vec.norm(b)),
+            sin_ab=_vec.norm(_vec.cross(a, b)) / (_vec.norm(a) * _vec.norm(b)),
             travel=wc[:, 2] - self.wheel0[2],
         )
         if order < 1:
@@ -208,18 +208,18 @@ class MacPhersonChain:
             da = -dl - dt_[:, None] * ds  # rate of the upright vector that is at C - L now
             db = dtro - dl
             w, _, asym = _vec.rigid_rates(a, b, da, db)
-            dwc = dl + np.cross(w, lw)
+            dwc = dl + _vec.cross(w, lw)
         out.d_lower_ball_joint, out.d_tie_rod_outer = dl, dtro
-        out.d_strut_lower = dl + np.cross(w, mat @ self.s0)
+        out.d_strut_lower = dl + _vec.cross(w, mat @ self.s0)
         out.d_wheel_center, out.omega, out.asym, out.d_travel = dwc, w, asym, dwc[:, 2]
         out.d_strut_length = dt_
         if order < 2:
             return out
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            dda = -ddl - 2.0 * dt_[:, None] * np.cross(w, ds) - ddt_[:, None] * ds
+            dda = -ddl - 2.0 * dt_[:, None] * _vec.cross(w, ds) - ddt_[:, None] * ds
             ddb = ddtro - ddl
             _, al, _ = _vec.rigid_rates(a, b, da, db, dda, ddb)
-            ddwc = ddl + np.cross(al, lw) + np.cross(w, np.cross(w, lw))
+            ddwc = ddl + _vec.cross(al, lw) + _vec.cross(w, _vec.cross(w, lw))
         out.dd_lower_ball_joint, out.dd_tie_rod_outer = ddl, ddtro
         out.dd_wheel_center, out.alpha, out.dd_travel = ddwc, al, ddwc[:, 2]
         out.dd_strut_length = ddt_
