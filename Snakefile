@@ -1,6 +1,8 @@
 """Reproduction of Houdek, Verlinden & Hajzman, "Non-uniform quaternion spline
 interpolation in vehicle kinematics": `snakemake --cores 2` (see README.md)."""
 
+import os
+
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
@@ -23,6 +25,9 @@ CONFIG_OVERRIDES = prepare_config(
     config, f"{workflow.basedir}/workflow/schemas/config.schema.yaml", "configs/config.yaml"
 )
 validate(config, "workflow/schemas/config.schema.yaml")
+# Every job inherits the solve path (quatspline.fit.compiled reads this variable); a write,
+# not a use of the environment (what the lint's envvars check is about).
+os.environ.update(QUATSPLINE_COMPILED="1" if config["compiled_solves"] else "0")
 
 
 include: "workflow/rules/common.smk"

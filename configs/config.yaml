@@ -24,6 +24,10 @@ tol: 1.0e-14                         # rad, solver tolerance
 max_iter:
   fixed-point: 2000
   newton: 50
+# The fits on numba's compiled solves (quatspline.fit.compiled; needs the `fast` extra):
+# the same curves as the numpy path. Off by default: the study's cost is its exact truth,
+# not its fits, and numba's first compilation on a clean clone (~30 s) is not repaid here.
+compiled_solves: false
 
 # The paper's method, as plotted in its Figs. 3 and 4.
 paper_method: {variant: nonuniform, boundary: paper, solver: fixed-point}

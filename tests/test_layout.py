@@ -170,7 +170,8 @@ def test_step_code_names_scripts_that_call_a_step():
     assert len(scripts) > 15
     for script in sorted(scripts):
         text = (REPO / "workflow" / "scripts" / f"{script}.py").read_text()
-        steps = re.findall(r"^from quatspline\.study\.steps import (\w+)$", text, re.M)
+        lines = re.findall(r"^from quatspline\.study\.steps import ([\w, ]+)$", text, re.M)
+        steps = [name.strip() for line in lines for name in line.split(",")]
         assert steps, f"workflow/scripts/{script}.py calls no step"
         for step in steps:
             for rel in step_sources(step):

@@ -272,8 +272,8 @@ def test_every_job_of_the_small_run_has_its_cost(small_run):
     assert set(costs.rule) == ran - report_rules
     assert {"reference", "fit_case", "geometry_figures", "robustness", "design"} <= set(costs.rule)
     fits = costs[costs.rule == "fit_case"]
-    assert set(fits.wildcards) == {f"geometry={g},n={n}" for g in ("hmmwv_front", "sedan")
-                                   for n in (13, 33)}  # fmt: skip
+    # One fit job per geometry (every n of the grid in one interpreter).
+    assert set(fits.wildcards) == {f"geometry={g}" for g in ("hmmwv_front", "sedan")}
     assert (costs.wall_s > 0).all() and (costs.cpu_s >= 0).all()
     # Every job that runs Python has measurable CPU time (paper_figures only copies files).
     assert (costs[costs.rule != "paper_figures"].cpu_s > 0).all()

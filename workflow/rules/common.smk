@@ -54,7 +54,8 @@ def step_code(script):
     (quatspline.study.sources.step_sources).
     """
     text = (Path(workflow.basedir) / "workflow" / "scripts" / f"{script}.py").read_text()
-    steps = re.findall(r"^from quatspline\.study\.steps import (\w+)$", text, re.M)
+    lines = re.findall(r"^from quatspline\.study\.steps import ([\w, ]+)$", text, re.M)
+    steps = [name.strip() for line in lines for name in line.split(",")]
     if not steps:
         raise ValueError(f"workflow/scripts/{script}.py calls no quatspline.study.steps function")
     return sorted({str(SOURCES / p) for step in steps for p in step_sources(step)})

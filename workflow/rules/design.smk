@@ -10,6 +10,8 @@ rule design:
         results=f"{RESULTS}/design/{{geometry}}.csv",
         tables=f"{RESULTS}/design/{{geometry}}_tables.csv",
         errors=f"{RESULTS}/design/{{geometry}}_errors.csv",
+        # The rerun recording of the chosen points and their errors.
+        recording=f"{RESULTS}/rerun/design/{{geometry}}.rrd",
     params:
         travel_range=config["travel_range"],
         design=config.get("design"),

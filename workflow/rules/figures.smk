@@ -7,14 +7,18 @@ rule geometry_figures:
         errors=expand(f"{RESULTS}/fits/{{{{geometry}}}}/n{{n}}/errors.csv", n=NS),
         diagnostics=expand(f"{RESULTS}/fits/{{{{geometry}}}}/n{{n}}/diagnostics.csv", n=NS),
         summaries=expand(f"{RESULTS}/fits/{{{{geometry}}}}/n{{n}}/summary.csv", n=NS),
+        geometry=lambda w: str(geometry_path(config, w.geometry)),
         code=step_code("geometry_figures"),
     output:
-        [
+        figures=[
             figure_report(p, f) if e == "png" else p
             for f in FIGURES
             for e in FIGURE_FILES
             for p in [f"{RESULTS}/figures/{{geometry}}/{f}.{e}"]
         ],
+        # The hardpoints of the geometry file, labelled.
+        corner=figure_report(f"{RESULTS}/figures/{{geometry}}/corner.png", "corner"),
+        corner_files=[f"{RESULTS}/figures/{{geometry}}/corner.{e}" for e in ("pdf", "csv")],
     params:
         label=lambda w: geometry_label(config, w.geometry),
         samplings=SAMPLINGS,
@@ -72,21 +76,3 @@ rule geometries_figure:
         f"{LOGS}/figures/geometries.log",
     script:
         "../scripts/geometries_figure.py"
-
-
-rule corner_figure:
-    input:
-        geometry=lambda w: str(geometry_path(config, w.geometry)),
-        code=step_code("corner_figure"),
-    output:
-        figure_report(f"{RESULTS}/figures/{{geometry}}/corner.png", "corner"),
-        f"{RESULTS}/figures/{{geometry}}/corner.pdf",
-        f"{RESULTS}/figures/{{geometry}}/corner.csv",
-    params:
-        label=lambda w: geometry_label(config, w.geometry),
-    benchmark:
-        bench("corner_figure", "geometry")
-    log:
-        f"{LOGS}/figures/{{geometry}}_corner.log",
-    script:
-        "../scripts/corner_figure.py"

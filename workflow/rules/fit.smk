@@ -1,15 +1,16 @@
-# Every variant of the grid for one (geometry, n): one job, a few seconds.
+# Every variant of the grid for every n of one geometry: one job (one interpreter start).
 
 
 rule fit_case:
     input:
         truth=f"{RESULTS}/truth/{{geometry}}.csv",
-        datapoints=lambda w: datapoints(w.geometry, ns=[int(w.n)]),
+        datapoints=lambda w: datapoints(w.geometry),
         code=step_code("fit_case"),
     output:
-        **{name: case_table(name) for name in CASE_TABLES},
+        **{name: expand(case_table(name), n=NS, allow_missing=True) for name in CASE_TABLES},
     params:
         samplings=SAMPLINGS,
+        n_points=NS,
         grid={
             "variants": config["variants"],
             "boundaries": config["boundaries"],
@@ -21,9 +22,9 @@ rule fit_case:
         interior=config["interior"],
         paper_method=config["paper_method"],
     benchmark:
-        bench("fit_case", "geometry", "n")
+        bench("fit_case", "geometry")
     log:
-        f"{LOGS}/fit_case/{{geometry}}_n{{n}}.log",
+        f"{LOGS}/fit_case/{{geometry}}.log",
     resources:
         mem_mb=1000,
         runtime=10,

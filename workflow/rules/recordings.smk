@@ -1,41 +1,27 @@
-# Rerun recordings: the linkage moving along travel, exact vs interpolated upright, theta_e.
+# Rerun recordings: the linkage moving along travel, exact vs interpolated upright, theta_e;
+# one job per geometry writes the recording of every n (the exact linkage computed once).
 
 
 rule recording:
     input:
         geometry=lambda w: str(geometry_path(config, w.geometry)),
-        curve=case_table("curve"),
-        errors=case_table("errors"),
-        datapoints=lambda w: f"{RESULTS}/datapoints/{w.geometry}/{paper_sampling()}_n{w.n}.csv",
+        curves=expand(case_table("curve"), n=NS, allow_missing=True),
+        errors=expand(case_table("errors"), n=NS, allow_missing=True),
+        datapoints=lambda w: [
+            f"{RESULTS}/datapoints/{w.geometry}/{paper_sampling()}_n{n}.csv" for n in NS
+        ],
         code=step_code("recording"),
     output:
-        f"{RESULTS}/rerun/{{geometry}}_n{{n}}.rrd",
+        expand(f"{RESULTS}/rerun/{{geometry}}_n{{n}}.rrd", n=NS, allow_missing=True),
     params:
+        n_points=NS,
         paper_method=config["paper_method"],
     benchmark:
-        bench("recording", "geometry", "n")
+        bench("recording", "geometry")
     log:
-        f"{LOGS}/rerun/{{geometry}}_n{{n}}.log",
+        f"{LOGS}/rerun/{{geometry}}.log",
     resources:
         mem_mb=1000,
         runtime=5,
     script:
         "../scripts/recording.py"
-
-
-rule design_recording:
-    input:
-        tables=f"{RESULTS}/design/{{geometry}}_tables.csv",
-        errors=f"{RESULTS}/design/{{geometry}}_errors.csv",
-        code=step_code("design_recording"),
-    output:
-        f"{RESULTS}/rerun/design/{{geometry}}.rrd",
-    benchmark:
-        bench("design_recording", "geometry")
-    log:
-        f"{LOGS}/rerun/design_{{geometry}}.log",
-    resources:
-        mem_mb=1000,
-        runtime=5,
-    script:
-        "../scripts/design_recording.py"

@@ -18,6 +18,7 @@ rule reference:
         n_points=NS,
         rtol=config["constant_angle_rtol"],
         truth_check_tol=config.get("truth_check", {}),
+    priority: 5  # the truth every fit job reads: first
     benchmark:
         bench("reference", "geometry")
     log:

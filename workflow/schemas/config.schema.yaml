@@ -47,6 +47,12 @@ properties:
     uniqueItems: true
     items: {enum: [fixed-point, newton]}
   tol: {type: number, exclusiveMinimum: 0}
+  compiled_solves:
+    type: boolean
+    description: >-
+      fit with numba's compiled solves (quatspline.fit.compiled, the `fast` extra) instead
+      of the numpy path; the same curves (default false: the one-time compilation costs
+      more than the study's fits save)
   max_iter:
     type: object
     additionalProperties: false

@@ -1,15 +1,17 @@
-"""Every variant of the grid for one (geometry, n) (rule fit_case)."""
+"""Every variant of the grid for every n of one geometry (rule fit_case)."""
 
 from quatspline.study.job_log import job_log
-from quatspline.study.steps import fit_case
+from quatspline.study.steps import fit_cases
 
 sm = snakemake  # noqa: F821
 with job_log(sm.log[0]):
-    fit_case(
+    ns = [int(n) for n in sm.params.n_points]
+    keys = [(s, n) for s in sm.params.samplings for n in ns]
+    fit_cases(
         sm.wildcards.geometry,
-        int(sm.wildcards.n),
+        ns,
         sm.input.truth,
-        dict(zip(sm.params.samplings, sm.input.datapoints, strict=True)),
+        dict(zip(keys, sm.input.datapoints, strict=True)),
         sm.params.grid,
         sm.params.tol,
         sm.params.max_iter,

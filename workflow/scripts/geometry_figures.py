@@ -1,7 +1,7 @@
-"""The figure set of one geometry (rule geometry_figures)."""
+"""The figure set of one geometry and its labelled hardpoints (rule geometry_figures)."""
 
 from quatspline.study.job_log import job_log
-from quatspline.study.steps import geometry_figures
+from quatspline.study.steps import corner_figure, geometry_figures
 
 sm = snakemake  # noqa: F821
 with job_log(sm.log[0]):
@@ -18,3 +18,4 @@ with job_log(sm.log[0]):
         sm.params.peers,
         int(sm.params.peer_n),
     )
+    corner_figure(sm.input.geometry, sm.output.corner, sm.params.label)

@@ -182,7 +182,6 @@ def _evaluate(q, w, data, a, b, first, second, mu, f, ab, kv, rows, want_jac):
     Returns the convergence measure and the largest interpolation angle (rad).
     """
     n = data.shape[0]
-    nl = w.shape[0]
     size = f.size
     start_at, end_at = rows
     worst = 0.0

@@ -141,10 +141,12 @@ def apply_defaults(config: dict) -> None:
 
     ``paper_geometry`` defaults to the first of ``geometries`` and
     ``convergence.geometry`` to ``paper_geometry``, so ``--config
-    geometries=[sedan]`` alone runs the study on one geometry.
+    geometries=[sedan]`` alone runs the study on one geometry;
+    ``compiled_solves`` to false.
     """
     config.setdefault("paper_geometry", config["geometries"][0])
     config["convergence"].setdefault("geometry", config["paper_geometry"])
+    config.setdefault("compiled_solves", False)
 
 
 def config_differences(config: dict, default: dict) -> dict:

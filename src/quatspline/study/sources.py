@@ -134,7 +134,17 @@ def step_sources(step: str) -> list[str]:
     if step not in funcs:
         raise ValueError(f"quatspline.study.steps has no step {step!r}")
     top = [n for n in tree.body if isinstance(n, ast.Import | ast.ImportFrom)]
-    start = imports_of(steps, top) | imports_of(steps, ast.walk(funcs[step])) | {steps}
+    # The step and the steps it calls (e.g. fit_cases -> fit_case), with their imports.
+    called, todo = set(), [step]
+    while todo:
+        name = todo.pop()
+        called.add(name)
+        for node in ast.walk(funcs[name]):
+            if isinstance(node, ast.Name) and node.id in funcs and node.id not in called:
+                todo.append(node.id)
+    start = imports_of(steps, top) | {steps}
+    for name in called:
+        start |= imports_of(steps, ast.walk(funcs[name]))
     start |= _targets(["quatspline.study.steps"])
     files = _closure(start, stop=steps)
     for path in list(files):

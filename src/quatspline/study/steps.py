@@ -14,6 +14,7 @@ import json
 import platform
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from quatspline.study.csv_output import write_csv
@@ -158,6 +159,29 @@ def fit_case(
         write_csv(getattr(tables, name), outputs[name])
 
 
+def fit_cases(
+    geometry, ns, truth_csv, datapoint_csvs, grid, tol, max_iter, interior, paper_method, outputs
+):
+    """:func:`fit_case` for every ``n`` of one geometry (one job: one interpreter start).
+
+    ``datapoint_csvs`` maps (sampling, n) -> path; ``outputs`` maps each table
+    name to a list of paths in the order of ``ns``.
+    """
+    for k, n in enumerate(ns):
+        fit_case(
+            geometry,
+            n,
+            truth_csv,
+            {s: p for (s, m), p in datapoint_csvs.items() if m == n},
+            grid,
+            tol,
+            max_iter,
+            interior,
+            paper_method,
+            {name: paths[k] for name, paths in outputs.items()},
+        )
+
+
 def collect_summary(case_summaries, out_csv):
     """Concatenate the per-case summaries in a fixed order into ``results/summary.csv``."""
     from quatspline.study.studies.case import SUMMARY_COLUMNS
@@ -271,14 +295,17 @@ def geometry_comparison(error_csvs, summary_csv, stem, n, paper_method, labels=N
 
 
 def recording(
-    geometry_yaml, curve_csv, errors_csv, out_rrd, title, datapoints_csv=None, paper_method=None
-):
+    geometry_yaml, curve_csv, errors_csv, out_rrd, title, datapoints_csv=None, paper_method=None,
+    model=None, pose=None,
+):  # fmt: skip
     """The rerun recording of one (geometry, n) case (:mod:`quatspline.study.recordings.fit_case`).
 
     ``curve_csv`` holds the paper method's orientation at the truth samples
     (``travel_mm, qx, qy, qz, qw``), written by :func:`fit_case`;
     ``datapoints_csv`` the paper method's look-up points (marked on the plot),
     ``paper_method`` its ``variant, boundary, solver`` (named in the text panel).
+    ``model`` and its ``pose`` at the truth samples, when the caller has them
+    (:func:`recordings`).
     """
     from quatspline.study.recordings.fit_case import write_recording
     from quatspline.suspension import load_model
@@ -286,7 +313,7 @@ def recording(
     curve = pd.read_csv(curve_csv)
     errors = pd.read_csv(errors_csv)
     nu = errors[(errors.variant == "nonuniform") & (errors.solver == "newton")]
-    model = load_model(geometry_yaml)
+    model = load_model(geometry_yaml) if model is None else model
     data_travel = None if datapoints_csv is None else pd.read_csv(datapoints_csv).travel_mm
     method = "the paper method"
     if paper_method is not None:
@@ -302,7 +329,26 @@ def recording(
         n=None if data_travel is None else len(data_travel),
         data_travel=data_travel,
         method=method,
+        pose=pose,
     )
+
+
+def recordings(geometry_yaml, cases, paper_method=None):
+    """The recordings of every n of one geometry: the exact linkage computed once.
+
+    ``cases``: one dict per recording with the keys ``curve_csv, errors_csv,
+    out_rrd, title, datapoints_csv`` of :func:`recording`. Every case samples
+    the same truth travels, so the exact poses are shared.
+    """
+    from quatspline.suspension import load_model
+
+    model = load_model(geometry_yaml)
+    pose = travel = None
+    for case in cases:
+        t = pd.read_csv(case["curve_csv"]).travel_mm.to_numpy()
+        if travel is None or not np.array_equal(t, travel):
+            travel, pose = t, model.pose(t)
+        recording(geometry_yaml, **case, paper_method=paper_method, model=model, pose=pose)
 
 
 def report(

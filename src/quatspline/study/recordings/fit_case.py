@@ -213,6 +213,7 @@ def write_recording(
     n: int | None = None,
     data_travel=None,
     method: str = "the paper method",
+    pose=None,
 ):
     """Write the recording of one case.
 
@@ -239,6 +240,9 @@ def write_recording(
         method, for the text panel.
     data_travel : array-like, optional
         Travel of the look-up points (mm), marked on the plot.
+    pose : object, optional
+        ``model.pose(travel)``, when the caller has it (the recordings of one
+        geometry share it: the same linkage frames for every n).
 
     Raises
     ------
@@ -253,7 +257,7 @@ def write_recording(
     if os.environ.get("RERUN", "").lower() == "off":
         raise RuntimeError("RERUN=off is set: rerun would silently write an empty recording")
     travel, q_interp = _check(model, travel, interpolated_quat, errors)
-    pose = model.pose(travel)
+    pose = model.pose(travel) if pose is None else pose
     points = {k: np.asarray(v, dtype=float) for k, v in pose.points.items()}
     if "wheel_center" not in points:
         raise ValueError("model pose has no 'wheel_center' point")
