@@ -107,6 +107,11 @@ def _signed_height(p, c1, c2, c3) -> float:
     return float(np.dot(p - c1, n) / np.linalg.norm(n))
 
 
+def _rack_column(rack) -> np.ndarray:
+    """Rack travel (mm) as a working-precision column (n, 1)."""
+    return np.asarray(rack, dtype=WORKING_DTYPE).reshape(-1, 1)
+
+
 class ClosedFormChain:
     """Exact positions and theta-derivatives of the double-wishbone chain.
 
@@ -169,6 +174,7 @@ class ClosedFormChain:
         self.u, self.r_perp, self.q, self.l0 = lower_arm_circle(gx)
         self.uca = (gx["upper_arm_front"], gx["upper_arm_rear"])
         self.tri = gx["tie_rod_inner"]
+        self.rack_axis = np.asarray(geometry.rack_axis, dtype=x)
         self.w0 = gx["wheel_center"] - self.l0
 
         def distx(a, b):
@@ -198,15 +204,26 @@ class ClosedFormChain:
             raise ValueError(f"geometry {self.geometry.name!r}: cannot assemble, {tangent_msg}")
         return float(np.sign(h))
 
-    def evaluate(self, theta: np.ndarray, order: int = 2) -> SimpleNamespace:
-        """Chain state at lower-arm angles ``theta`` (rad, shape (n,)).
+    def evaluate(
+        self, theta: np.ndarray, order: int = 2, rack=None, direction=(1.0, 0.0)
+    ) -> SimpleNamespace:
+        """Chain state at lower-arm angles ``theta`` (rad, shape (n,)) and rack travels.
 
         Parameters
         ----------
         theta : ndarray, shape (n,)
             Lower-arm angles in rad.
         order : {0, 1, 2}
-            Highest theta-derivative to compute.
+            Highest derivative to compute.
+        rack : ndarray, shape (n,), optional
+            Rack travel in mm: ``tie_rod_inner`` moved by ``rack * rack_axis``
+            (None: the design rack position, exactly as without it).
+        direction : (float, float)
+            The derivatives are along the straight line ``(theta, rack) +
+            lambda (d_theta, d_rack)`` in ``lambda``: the default ``(1, 0)``
+            gives the theta-derivatives at fixed rack, ``(0, 1)`` the
+            rack-derivatives (per mm) at fixed theta; mixed second
+            derivatives follow by polarisation (three directions).
 
         Returns
         -------
@@ -225,8 +242,9 @@ class ClosedFormChain:
         th = np.asarray(theta, dtype=WORKING_DTYPE)[:, None]
         s, c1 = np.sin(th), -2.0 * np.sin(0.5 * th) ** 2  # c1 = cos(th) - 1, no cancellation
         lbj = self.l0 + c1 * self.r_perp + s * self.q
+        tri = self.tri if rack is None else self.tri + _rack_column(rack) * self.rack_axis
         ubj, h2u = _vec.trilaterate(self.uca[0], self.uca[1], lbj, *self.r_u, self.sign_u)
-        tro, h2t = _vec.trilaterate(lbj, ubj, self.tri, *self.r_t, self.sign_t)
+        tro, h2t = _vec.trilaterate(lbj, ubj, tri, *self.r_t, self.sign_t)
         a, b = ubj - lbj, tro - lbj
         frame = _vec.frame(a, b)
         mat = frame @ self.frame0.T
@@ -248,15 +266,17 @@ class ClosedFormChain:
         )
         if order < 1:
             return out
+        d_theta, d_rack = direction
         cth = np.cos(th)
-        dl = -s * self.r_perp + cth * self.q
-        ddl = -(cth * self.r_perp + s * self.q) if order >= 2 else None
+        dl = (-s * self.r_perp + cth * self.q) * d_theta
+        ddl = -(cth * self.r_perp + s * self.q) * (d_theta * d_theta) if order >= 2 else None
         zero = np.zeros(3, dtype=WORKING_DTYPE)
+        dtri = zero if d_rack == 0.0 else self.rack_axis * WORKING_DTYPE(d_rack)
         du, ddu = _vec.sphere_point_rates(
             ubj, (*self.uca, lbj), (zero, zero, dl), None if ddl is None else (zero, zero, ddl)
         )
         dt, ddt = _vec.sphere_point_rates(
-            tro, (lbj, ubj, self.tri), (dl, du, zero), None if ddl is None else (ddl, ddu, zero)
+            tro, (lbj, ubj, tri), (dl, du, dtri), None if ddl is None else (ddl, ddu, zero)
         )
         da, db = du - dl, dt - dl
         dda = None if ddl is None else ddu - ddl

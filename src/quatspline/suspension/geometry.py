@@ -22,6 +22,7 @@ File layout (all keys required unless marked optional)::
       tie_rod_inner: [...]
       tie_rod_outer: [...]
     spin_axis: [0, 1, 0] # optional, design wheel spin axis (unitless, outboard)
+    rack_axis: [0, 1, 0] # optional, direction tie_rod_inner moves for positive rack travel
 
 A ``macpherson`` corner has the hardpoints :data:`MACPHERSON_HARDPOINTS`
 instead: ``wheel_center``, ``lower_arm_front``, ``lower_arm_rear``,
@@ -129,6 +130,10 @@ class Geometry:
         outboard; ``(0, 1, 0)`` unless the file gives one.
     mechanism : str
         One of :data:`MECHANISM_TYPES`; ``"double-wishbone"`` by default.
+    rack_axis : ndarray
+        Read-only unit ``(3,)`` direction in which a positive rack travel moves
+        ``tie_rod_inner``; ``(0, 1, 0)`` (the vehicle's +y, to the left)
+        unless the file gives one (key ``rack_axis``).
     """
 
     name: str
@@ -137,6 +142,7 @@ class Geometry:
     hardpoints: Mapping[str, np.ndarray]
     spin_axis: np.ndarray = field(default_factory=lambda: _readonly([0.0, 1.0, 0.0]))
     mechanism: str = "double-wishbone"
+    rack_axis: np.ndarray = field(default_factory=lambda: _readonly([0.0, 1.0, 0.0]))
 
     def __post_init__(self) -> None:
         if self.mechanism not in HARDPOINTS_BY_TYPE:
@@ -166,13 +172,14 @@ class Geometry:
                 )
             pts[k] = _readonly(v)
         object.__setattr__(self, "hardpoints", MappingProxyType(pts))
-        a = np.asarray(self.spin_axis, dtype=float)
-        n = float(np.linalg.norm(a)) if a.shape == (3,) else math.nan
-        if not (np.all(np.isfinite(a)) and n > 0.0):
-            raise ValueError(
-                f"geometry {self.name!r}: spin_axis must be 3 finite numbers, not all zero"
-            )
-        object.__setattr__(self, "spin_axis", _readonly(a / n))
+        for key in ("spin_axis", "rack_axis"):
+            a = np.asarray(getattr(self, key), dtype=float)
+            n = float(np.linalg.norm(a)) if a.shape == (3,) else math.nan
+            if not (np.all(np.isfinite(a)) and n > 0.0):
+                raise ValueError(
+                    f"geometry {self.name!r}: {key} must be 3 finite numbers, not all zero"
+                )
+            object.__setattr__(self, key, _readonly(a / n))
 
     def __getitem__(self, name: str) -> np.ndarray:
         """Hardpoint ``name`` in mm (a writable copy)."""
@@ -241,8 +248,9 @@ def geometry_from_mapping(data: Mapping, origin: str = "<mapping>") -> Geometry:
     scale = UNITS_TO_MM[units]
     points = {k: np.array(_vector(raw[k], f"{origin}: hardpoint {k!r}")) * scale for k in names}
     kwargs = {}
-    if "spin_axis" in data:
-        kwargs["spin_axis"] = np.array(_vector(data["spin_axis"], f"{origin}: key 'spin_axis'"))
+    for key in ("spin_axis", "rack_axis"):
+        if key in data:
+            kwargs[key] = np.array(_vector(data[key], f"{origin}: key {key!r}"))
     return Geometry(
         name=data["name"].strip(),
         source=" ".join(data["source"].split()),

@@ -45,6 +45,7 @@ from quatspline.suspension import _vec
 from quatspline.suspension.closed_form import (
     _TANGENT,
     WORKING_DTYPE,
+    _rack_column,
     check_nondegenerate,
     lower_arm_circle,
 )
@@ -103,6 +104,7 @@ class MacPhersonChain:
         self.u, self.r_perp, self.q, self.l0 = lower_arm_circle(gx)
         self.top = gx["strut_top"]
         self.tri = gx["tie_rod_inner"]
+        self.rack_axis = np.asarray(geometry.rack_axis, dtype=x)
         dx = gx["strut_top"] - gx["strut_lower"]
         self.d0 = dx / np.sqrt(np.dot(dx, dx))
         foot = gx["strut_lower"] + np.dot(self.l0 - gx["strut_lower"], self.d0) * self.d0
@@ -147,8 +149,13 @@ class MacPhersonChain:
         self.wheel0 = np.zeros(3, dtype=x)
         self.wheel0 = self.evaluate(np.zeros(1, dtype=x), order=0).wheel_center[0].copy()
 
-    def evaluate(self, theta: np.ndarray, order: int = 2) -> SimpleNamespace:
+    def evaluate(
+        self, theta: np.ndarray, order: int = 2, rack=None, direction=(1.0, 0.0)
+    ) -> SimpleNamespace:
         """Chain state at lower-arm angles ``theta`` (rad, shape (n,)); see the class notes.
+
+        ``rack`` and ``direction`` as in
+        :meth:`~quatspline.suspension.closed_form.ClosedFormChain.evaluate`.
 
         Arrays of :data:`WORKING_DTYPE`: points ``lower_ball_joint, tie_rod_outer,
         strut_lower, wheel_center`` (n, 3) mm, ``matrix`` (n, 3, 3), ``quat``
@@ -165,7 +172,8 @@ class MacPhersonChain:
         t2 = _vec.dot(e, e) - self.h2
         t = np.sqrt(np.maximum(t2, 0.0))
         r_tc = np.sqrt(_vec.dot(self.g, self.g) - 2.0 * t * self.gd + t * t)
-        tro, h2t = _vec.trilaterate(lbj, self.top, self.tri, self.r_lt, r_tc, self.r_t, self.sign_t)
+        tri = self.tri if rack is None else self.tri + _rack_column(rack) * self.rack_axis
+        tro, h2t = _vec.trilaterate(lbj, self.top, tri, self.r_lt, r_tc, self.r_t, self.sign_t)
         a, b = e, tro - lbj
         a_b = self.f0 + t[:, None] * self.d0
         body = _vec.frame(a_b, np.broadcast_to(self.p, a_b.shape))
@@ -188,18 +196,20 @@ class MacPhersonChain:
         )
         if order < 1:
             return out
+        d_theta, d_rack = direction
         cth = np.cos(th)
-        dl = -s * self.r_perp + cth * self.q
-        ddl = -(cth * self.r_perp + s * self.q)
+        dl = (-s * self.r_perp + cth * self.q) * d_theta
+        ddl = -(cth * self.r_perp + s * self.q) * (d_theta * d_theta)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             dt_ = -_vec.dot(e, dl) / t
             ddt_ = (_vec.dot(dl, dl) - _vec.dot(e, ddl) - dt_ * dt_) / t
             k = t - self.gd
             zero = np.zeros(3, dtype=x)
+            dtri = zero if d_rack == 0.0 else self.rack_axis * x(d_rack)
             dtro, ddtro = _vec.sphere_point_rates(
                 tro,
-                (lbj, self.top, self.tri),
-                (dl, zero, zero),
+                (lbj, self.top, tri),
+                (dl, zero, dtri),
                 (ddl, zero, zero) if order >= 2 else None,
                 d_half_r2=(0.0, dt_ * k, 0.0),
                 dd_half_r2=(0.0, ddt_ * k + dt_ * dt_, 0.0),
