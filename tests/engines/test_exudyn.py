@@ -48,6 +48,24 @@ def test_engine_agrees_with_the_truth(model, tmp_path, monkeypatch):
     assert np.all(poses.iterations >= 1)
 
 
+def test_engine_agrees_with_the_steered_truth(model):
+    # Travel x rack (the steered corner): the tie rod's ground point moved along the
+    # rack axis in the Exudyn model, the exact chain of quatspline.suspension.steering.
+    ex = pytest.importorskip("quatspline.engines.exudyn")
+    pytest.importorskip("exudyn")
+    tt, rr = np.meshgrid(np.linspace(-80.0, 80.0, 9), np.linspace(-60.0, 60.0, 7), indexing="ij")
+    t, r = tt.ravel(), rr.ravel()
+    poses = ex.ExudynCorner(model.geometry).solve(t, r)
+    exact = model.pose(t, r)
+    # measured <= 4e-14 rad and 2e-12 mm on the four geometries
+    assert angle_between(exact.rotation, poses.rotation).max() <= 1e-12
+    assert np.linalg.norm(exact.wheel_center - poses.wheel_center, axis=1).max() <= 1e-9
+    # the rack matters: the steered poses are far from the un-steered ones
+    assert angle_between(model.pose(t).rotation, poses.rotation).max() > 0.1
+    with pytest.raises(ValueError, match="rack must be a 1-D array"):
+        ex.ExudynCorner(model.geometry).solve(t, r[:-1])
+
+
 def test_engine_order_of_travels_does_not_matter(model):
     ex = pytest.importorskip("quatspline.engines.exudyn")
     pytest.importorskip("exudyn")

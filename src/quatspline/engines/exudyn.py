@@ -161,12 +161,16 @@ class ExudynCorner:
                 itemNumbers=[ground, body], position=list(front), axis=list(axis), show=False
             )
             mbs.CreateSphericalJoint(itemNumbers=[body, upright], position=list(ball), show=False)
-        mbs.CreateDistanceConstraint(
+        tie_rod = mbs.CreateDistanceConstraint(
             itemNumbers=[ground, upright],
             localPosition0=list(g["tie_rod_inner"]),
             localPosition1=list(g["tie_rod_outer"] - g["wheel_center"]),
             show=False,
         )
+        # The rack moves the tie rod's ground point: the marker of that constraint.
+        self._tie_rod_marker = mbs.GetObject(tie_rod)["markerNumbers"][0]
+        self._tie_rod_inner = g["tie_rod_inner"]
+        self._rack_axis = np.asarray(geometry.rack_axis, dtype=float)
         if geometry.mechanism == "macpherson":
             d = g["strut_top"] - g["strut_lower"]
             d = d / np.linalg.norm(d)
@@ -211,12 +215,14 @@ class ExudynCorner:
         cfg = self._exu.ConfigurationType.Current
         return np.array(self._mbs.systemData.GetODE2Coordinates(configuration=cfg))
 
-    def _solve_one(self, travel_mm: float, start: np.ndarray) -> int:
+    def _solve_one(self, travel_mm: float, start: np.ndarray, rack_mm: float = 0.0) -> int:
         mbs, exu = self._mbs, self._exu
         mbs.systemData.SetODE2Coordinates(
             coordinates=list(start), configuration=exu.ConfigurationType.Initial
         )
         mbs.SetObjectParameter(self._drive, "offset", float(travel_mm) * _MM)
+        inner = self._tie_rod_inner + float(rack_mm) * _MM * self._rack_axis
+        mbs.SetMarkerParameter(self._tie_rod_marker, "localPosition", list(inner))
         with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
             try:
                 ok = mbs.SolveStatic(self._settings)
@@ -226,43 +232,55 @@ class ExudynCorner:
         if not ok:
             raise ConvergenceError(
                 f"Exudyn static solve of geometry {self.geometry.name!r} did not converge at "
-                f"travel {travel_mm:g} mm (Newton tolerance {self.tolerance:g})",
+                f"travel {travel_mm:g} mm, rack {rack_mm:g} mm (Newton tolerance "
+                f"{self.tolerance:g})",
                 iterations=steps,
                 residual=float("nan"),
             )
         return steps
 
-    def solve(self, travel) -> EnginePoses:
-        """Static poses at ``travel`` (mm, 1-D), continuing from the nearest solved travel.
+    def solve(self, travel, rack=None) -> EnginePoses:
+        """Static poses at ``travel`` (mm, 1-D) and ``rack`` (mm, same length; None: 0).
+
+        Each pose continues from the nearest one already solved (in travel and
+        rack, both in mm), starting from the design pose.
 
         Raises
         ------
         ValueError
-            For non-finite or non-1-D travel.
+            For non-finite or non-1-D travel or rack, or mismatched lengths.
         ConvergenceError
             If a static solve does not converge (e.g. beyond the reach limit).
         """
         t = np.asarray(travel, dtype=float)
         if t.ndim != 1 or not np.all(np.isfinite(t)):
             raise ValueError(f"travel must be a 1-D array of finite mm values, got {travel!r}")
+        r = np.zeros_like(t) if rack is None else np.asarray(rack, dtype=float)
+        if r.shape != t.shape or not np.all(np.isfinite(r)):
+            raise ValueError(
+                f"rack must be a 1-D array of finite mm values of the length of travel "
+                f"({t.size}), got {rack!r}"
+            )
         n = t.size
         quat = np.empty((n, 4))
         wheel = np.empty((n, 3))
         iters = np.zeros(n, dtype=int)
         exu = self._exu
-        for side in (t >= 0.0, t < 0.0):
-            idx = np.flatnonzero(side)
-            idx = idx[np.argsort(np.abs(t[idx]), kind="stable")]
-            start = self._design
-            for i in idx:
-                iters[i] = self._solve_one(t[i], start)
-                start = self._coordinates()
-                mat = np.array(
-                    self._mbs.GetNodeOutput(self._node, exu.OutputVariableType.RotationMatrix)
-                ).reshape(3, 3)
-                quat[i] = Rotation.from_matrix(mat).as_quat()
-                pos = self._mbs.GetNodeOutput(self._node, exu.OutputVariableType.Position)
-                wheel[i] = np.asarray(pos) / _MM
+        # From the design pose outwards; a pose starts from its nearest solved neighbour.
+        order = np.lexsort((np.abs(r), np.abs(t)))
+        done_pts, done_coords = [np.zeros(2)], [self._design]
+        for i in order:
+            here = np.array([t[i], r[i]])
+            near = int(np.argmin([np.sum((here - p) ** 2) for p in done_pts]))
+            iters[i] = self._solve_one(t[i], done_coords[near], r[i])
+            done_pts.append(here)
+            done_coords.append(self._coordinates())
+            mat = np.array(
+                self._mbs.GetNodeOutput(self._node, exu.OutputVariableType.RotationMatrix)
+            ).reshape(3, 3)
+            quat[i] = Rotation.from_matrix(mat).as_quat()
+            pos = self._mbs.GetNodeOutput(self._node, exu.OutputVariableType.Position)
+            wheel[i] = np.asarray(pos) / _MM
         return EnginePoses(
             travel=t.copy(), rotation=Rotation.from_quat(quat), wheel_center=wheel, iterations=iters
         )
