@@ -262,6 +262,8 @@ def config_mismatch(results, baseline_dir) -> str | None:
     b = yaml.safe_load(want.read_text(encoding="utf-8"))["config"]
     diff = config_differences(a, b)
     diff.pop("run", None)  # names the output directory only (--config run=NAME)
+    # The solve path: the same curves to rounding, so the same baselines (tested on both).
+    diff.pop("compiled_solves", None)
     if not diff:
         return None
     keys = "; ".join(f"{k} = {v!r} (baseline {_dotted(b, k)!r})" for k, v in diff.items())

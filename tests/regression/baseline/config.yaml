@@ -8,6 +8,7 @@ config:
   - clamped
   - not-a-knot
   claims: paper/claims.yaml
+  compiled_solves: false
   constant_angle_rtol: 1.0e-12
   convergence:
     geometry: hmmwv_front
