@@ -166,3 +166,18 @@ def test_rack_rotation_is_relative_to_the_design_pose(model):
         np.testing.assert_allclose(
             moved, p.points[name] - p.points["lower_ball_joint"], rtol=0, atol=1e-9
         )
+
+
+def test_steered_pose_against_the_independent_newton_solve(model):
+    # quatspline.suspension.newton_check shares no code with the chain: the full
+    # constraint set solved for the upright pose, the tie rod's inner point moved.
+    from quatspline.suspension.newton_check import newton_pose
+
+    tt, rr = np.meshgrid([-75.0, -20.0, 0.0, 35.0, 75.0], [-60.0, -15.0, 30.0, 60.0])
+    t, r = tt.ravel(), rr.ravel()
+    rot, wc, w_s, _ = newton_pose(model.geometry, t, rack=r)
+    exact = model.state(t, r)
+    angle = (exact.rotation.inv() * rot).magnitude()
+    assert angle.max() <= 1e-12  # both to rounding (~1e-15 rad, ~1e-13 mm)
+    np.testing.assert_allclose(wc, exact.wheel_center, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(w_s, exact.omega_space, rtol=0, atol=1e-12)

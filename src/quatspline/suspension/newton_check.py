@@ -7,7 +7,8 @@ the body points are ``P = c + R (P0 - W0)``. The six equations are
 
 * ``|L - lower_arm_front|^2``, ``|L - lower_arm_rear|^2`` (lower arm rigid),
 * ``|U - upper_arm_front|^2``, ``|U - upper_arm_rear|^2`` (upper arm rigid),
-* ``|T - tie_rod_inner|^2`` (tie-rod length),
+* ``|T - tie_rod_inner|^2`` (tie-rod length; the inner point moved by
+  ``rack * rack_axis`` for a rack travel),
 
 each equal to its design value, and ``c_z = W0_z + travel``. For a MacPherson
 strut the upper-arm rows are replaced by the strut line: ``(R n_k) . (C - S) = 0``
@@ -53,7 +54,7 @@ def _across(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return n1, np.cross(a, n1)
 
 
-def _residual_and_jacobian(geometry: Geometry, c, mat, travel):
+def _residual_and_jacobian(geometry: Geometry, c, mat, travel, rack):
     g = geometry.hardpoints
     w0 = g["wheel_center"]
     n = c.shape[0]
@@ -62,7 +63,8 @@ def _residual_and_jacobian(geometry: Geometry, c, mat, travel):
     row = -1
     for row, (moving, fixed) in enumerate(_PAIRS[geometry.mechanism]):
         arm = mat @ (g[moving] - w0)  # P - c, (n, 3)
-        d = c + arm - g[fixed]
+        ground = g[fixed] + (rack[:, None] * geometry.rack_axis if fixed == "tie_rod_inner" else 0.0)
+        d = c + arm - ground
         r0 = g[moving] - g[fixed]
         res[:, row] = np.einsum("ij,ij->i", d, d) - np.dot(r0, r0)
         jac[:, row, :3] = 2.0 * d
@@ -80,7 +82,9 @@ def _residual_and_jacobian(geometry: Geometry, c, mat, travel):
     return res, jac
 
 
-def newton_pose(geometry: Geometry, travel, steps: int | None = None, max_iter: int = 30):
+def newton_pose(
+    geometry: Geometry, travel, steps: int | None = None, max_iter: int = 30, rack=None
+):
     """Upright pose and space-frame rate from a general Newton solve.
 
     Parameters
@@ -89,6 +93,9 @@ def newton_pose(geometry: Geometry, travel, steps: int | None = None, max_iter: 
         Hardpoints in mm (design pose).
     travel : array_like, shape (n,)
         Vertical wheel travel in mm.
+    rack : array_like, shape (n,), optional
+        Rack travel in mm: ``tie_rod_inner`` moved by ``rack * rack_axis``
+        (continued from the design pose together with the travel).
     steps : int, optional
         Continuation steps from the design pose (default: one per 20 mm).
     max_iter : int
@@ -110,20 +117,21 @@ def newton_pose(geometry: Geometry, travel, steps: int | None = None, max_iter: 
         If a continuation step does not converge.
     """
     t = np.atleast_1d(np.asarray(travel, dtype=float))
+    r = np.zeros_like(t) if rack is None else np.broadcast_to(np.asarray(rack, float), t.shape)
     g = geometry.hardpoints
     n = t.size
     c = np.tile(g["wheel_center"], (n, 1))
     rot = Rotation.identity(n)
     if steps is None:
-        steps = max(1, int(np.ceil(np.max(np.abs(t), initial=0.0) / 20.0)))
+        steps = max(1, int(np.ceil(max(np.max(np.abs(t)), np.max(np.abs(r))) / 20.0)))
     # Steps fall to the rounding floor (~1e-13 mm, ~1e-16 rad) quadratically; once
     # below these bounds one more step polishes to that floor.
     tol_mm, tol_rad = 1e-9, 1e-12
     for lam in np.arange(1, steps + 1) / steps:
-        tl = lam * t
+        tl, rl = lam * t, lam * r
         polished = False
         for _ in range(max_iter):
-            res, jac = _residual_and_jacobian(geometry, c, rot.as_matrix(), tl)
+            res, jac = _residual_and_jacobian(geometry, c, rot.as_matrix(), tl, rl)
             step = -np.linalg.solve(jac, res[..., None])[..., 0]
             c = c + step[:, :3]
             rot = Rotation.from_rotvec(step[:, 3:]) * rot
@@ -138,7 +146,7 @@ def newton_pose(geometry: Geometry, travel, steps: int | None = None, max_iter: 
                 iterations=max_iter,
                 residual=float(np.max(np.abs(res))),
             )
-    _, jac = _residual_and_jacobian(geometry, c, rot.as_matrix(), t)
+    _, jac = _residual_and_jacobian(geometry, c, rot.as_matrix(), t, r)
     rhs = np.zeros((n, 6, 1))
     rhs[:, 5, 0] = 1.0
     rates = np.linalg.solve(jac, rhs)[..., 0]
