@@ -63,7 +63,9 @@ def _residual_and_jacobian(geometry: Geometry, c, mat, travel, rack):
     row = -1
     for row, (moving, fixed) in enumerate(_PAIRS[geometry.mechanism]):
         arm = mat @ (g[moving] - w0)  # P - c, (n, 3)
-        ground = g[fixed] + (rack[:, None] * geometry.rack_axis if fixed == "tie_rod_inner" else 0.0)
+        ground = g[fixed]
+        if fixed == "tie_rod_inner":  # the rack moves it
+            ground = ground + rack[:, None] * geometry.rack_axis
         d = c + arm - ground
         r0 = g[moving] - g[fixed]
         res[:, row] = np.einsum("ij,ij->i", d, d) - np.dot(r0, r0)
