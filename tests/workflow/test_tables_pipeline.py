@@ -10,7 +10,10 @@ from quatspline.pose import PoseSpline
 from quatspline.tables import read_table
 
 
-def test_example_table_runs_in_the_small_run(small_run):
+def test_example_table_runs_in_the_small_run(small_run, monkeypatch):
+    # The same solve path as the pipeline's jobs (config compiled_solves: false), so that
+    # the estimates below are the same numbers, not the same to rounding.
+    monkeypatch.setenv("QUATSPLINE_COMPILED", "0")
     res = small_run / "results"
     check = pd.read_csv(res / "tables.csv")
     assert list(check.boundary) == ["paper", "natural", "not-a-knot"]  # clamped: no end rates
