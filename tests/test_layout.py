@@ -21,7 +21,7 @@ LAYERS = [
     ["rotations", "metrics"],
     ["basis"],
     ["fit"],
-    ["spline_file", "spline", "continuity", "__init__"],
+    ["spline_file", "spline", "continuity", "surface", "__init__"],
     ["pose", "tables", "accuracy", "suspension", "design", "engines"],
     ["cli", "__main__", "study/csv_output", "study/sources"],
     ["study/plotting", "study/job_log"],

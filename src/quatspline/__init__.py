@@ -12,11 +12,13 @@ Conventions used throughout the package:
 from quatspline.errors import ConvergenceError, CurveWarning
 from quatspline.metrics import angle_between, rotation_angle, successive_angles
 from quatspline.spline import QuaternionBSpline
+from quatspline.surface import QuaternionSurface
 
 __all__ = [
     "ConvergenceError",
     "CurveWarning",
     "QuaternionBSpline",
+    "QuaternionSurface",
     "angle_between",
     "rotation_angle",
     "successive_angles",
