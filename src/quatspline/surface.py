@@ -38,13 +38,19 @@ Quaternions scalar-last ``(x, y, z, w)``; angles in rad.
 
 from __future__ import annotations
 
+import bisect
+import functools
+import math
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from quatspline.basis import segment
+from quatspline.basis.cumulative import cumulative_basis, extend_knots
 from quatspline.fit.interpolation_fast import link_vectors, relative_angles
+from quatspline.fit.solve import solve_many
 from quatspline.rotations import jets, quaternion, validation
-from quatspline.spline import QuaternionBSpline
+from quatspline.rotations import quaternion_floats as qf
 
 __all__ = ["QuaternionSurface"]
 
@@ -52,6 +58,7 @@ OUTER_BOUNDARIES = ("paper", "natural", "clamped", "not-a-knot")
 INNER_BOUNDARIES = ("paper", "natural", "not-a-knot")
 ORDERS = ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))
 _TAME = np.pi - 1e-6  # largest link accepted (rad): the shortest arc, below pi
+_NEWTON_STEPS = 50  # per 1-D fit, as the curve's default
 
 
 class QuaternionSurface:
@@ -103,27 +110,16 @@ class QuaternionSurface:
         q = _rotations(rotations, t.size, r.size)
         rates = _rates(bt, start_rates, end_rates, r.size)
         self.travel, self.rack, self.boundary = t, r, (bt, br)
+        self._t, self._r = _Axis(t), _Axis(r)
         # Pass 1: the travel curve of every rack line; its controls c_i(r_b).
-        lines = []
-        for b in range(r.size):
-            kw = {} if rates is None else {"start_rate": rates[0][b], "end_rate": rates[1][b]}
-            s = QuaternionBSpline(t, q[:, b], boundary=bt, tol=tol, **kw)
-            _check_tame(s, f"travel line {b} (rack {r[b]:g})")
-            lines.append(s)
-        self._outer = lines[0]  # knots and basis of the travel axis
-        controls = np.stack([s._controls for s in lines], axis=1)  # (nt + 2, nr, 4)
-        # Pass 2: every control index as a curve in rack (its controls and links).
-        inner = []
-        for i in range(controls.shape[0]):
-            s = QuaternionBSpline(r, controls[i], boundary=br, tol=tol)
-            _check_tame(s, f"rack curve of travel control {i - 1}")
-            inner.append(s)
-        self._inner = inner[0]  # knots and basis of the rack axis
-        self._inner_controls = np.stack([s._controls for s in inner])  # (nt + 2, nr + 2, 4)
-        self._inner_links = np.stack([s._links for s in inner])  # (nt + 2, nr + 1, 3)
+        lines = _fit(self._t, _along(q.transpose(1, 0, 2)), bt, rates, tol, "travel line")
+        # Pass 2: every control index as a curve in rack.
+        curves = _fit(self._r, _along(lines.transpose(1, 0, 2)), br, None, tol, "rack curve")
+        self._inner_controls = curves  # (nt + 2, nr + 2, 4)
+        self._inner_links = np.stack([link_vectors(c) for c in curves])  # (nt + 2, nr + 1, 3)
         # Node residual: the surface at the grid nodes against the data.
         tt, rr = np.meshgrid(t, r, indexing="ij")
-        at_nodes = self._jets(tt.ravel(), rr.ravel())[0]
+        at_nodes = self._jets(tt.ravel(), rr.ravel(), 1)[0]
         unit = at_nodes / np.linalg.norm(at_nodes, axis=1)[:, None]
         self.residual = float(np.max(relative_angles(unit, q.reshape(-1, 4))))
 
@@ -147,6 +143,8 @@ class QuaternionSurface:
             A Rotation (single for scalar queries) for ``(0, 0)``, else an
             array of shape (N, 3) or (3,).
         """
+        if order == (0, 0) and type(t) is float and type(r) is float:
+            return Rotation.from_quat(self._point(t, r))  # a simulation's per-step look-up
         order = tuple(int(k) for k in np.atleast_1d(order))
         if order not in ORDERS:
             raise ValueError(f"order must be one of {list(ORDERS)}, got {order!r}")
@@ -161,30 +159,29 @@ class QuaternionSurface:
                     f"{name} query {x[bad[0]]!r} at index {int(bad[0])} is outside the grid "
                     f"[{grid[0]:g}, {grid[-1]:g}]"
                 )
-        q = self._jets(tq, rq)
+        q = self._jets(tq, rq, 1 if order == (0, 0) else 6)
         if order == (0, 0):
             out = q[0] / np.linalg.norm(q[0], axis=1)[:, None]
             return Rotation.from_quat(out[0] if scalar else out)
         out = _rate(q, order, frame == "body")
         return out[0] if scalar else out
 
-    def _jets(self, tq, rq):
-        """Quaternion jets (6, N, 4) of the surface at the query pairs."""
+    def _jets(self, tq, rq, size=6):
+        """Quaternion jets (size, N, 4) of the surface at the query pairs (size 1: values)."""
         n = tq.size
         # Rack axis: the four control curves c_{i-1..i+2} of the travel segment, as r-jets.
-        jr = self._inner._fast.segments(rq)
-        beta_r = _basis(self._inner, rq, jr)  # (3, N, 3): values, d/dr, d2/dr2
-        it = self._outer._fast.segments(tq)
-        beta_t = _basis(self._outer, tq, it)
+        jr = self._r.segments(rq)
+        beta_r = self._r.basis(rq, jr, 0 if size == 1 else 2)  # values, d/dr, d2/dr2
+        it = self._t.segments(tq)
+        beta_t = self._t.basis(tq, it, 0 if size == 1 else 2)
         ctrl = []
         for k in range(4):
             ci = it + k  # control array position (q_{i-1+k})
-            prev = jets.constant(self._inner_controls[ci, jr])
-            q = prev
+            q = jets.constant(self._inner_controls[ci, jr], size)
             for m in range(3):
-                gamma = np.zeros((6, n))
-                gamma[0], gamma[jets.R], gamma[jets.RR] = beta_r[:, :, m]
-                w = jets.constant(self._inner_links[ci, jr + m])
+                gamma = np.zeros((size, n))
+                gamma[[0, jets.R, jets.RR][:size]] = beta_r[:, :, m]
+                w = jets.constant(self._inner_links[ci, jr + m], size)
                 q = jets.quat_mul(q, jets.quat_exp(jets.mul(w, gamma[..., None])))
             ctrl.append(q)
         # Travel axis: links W(r) of the control curves, scaled by the travel basis.
@@ -193,10 +190,91 @@ class QuaternionSurface:
             step = jets.quat_mul(jets.quat_conj(ctrl[m]), ctrl[m + 1])
             step = step * np.sign(step[0][:, 3])[None, :, None]  # the shortest arc: w > 0
             link = jets.quat_log(step)
-            b = np.zeros((6, n))
-            b[0], b[jets.T], b[jets.TT] = beta_t[:, :, m]
+            b = np.zeros((size, n))
+            b[[0, jets.T, jets.TT][:size]] = beta_t[:, :, m]
             q = jets.quat_mul(q, jets.quat_exp(jets.mul(link, b[..., None])))
         return q
+
+
+    def _point(self, t: float, r: float):
+        """The surface at one pair, on Python floats (the formula of :meth:`_jets`)."""
+        ta, ra = self._t, self._r
+        for name, x, axis in (("travel", t, ta), ("rack", r, ra)):
+            if not axis.lo <= x <= axis.hi:
+                raise ValueError(
+                    f"{name} query {x!r} at index 0 is outside the grid [{axis.lo:g}, {axis.hi:g}]"
+                )
+        i, beta_t = ta.point(t)
+        j, gamma = ra.point(r)
+        controls, links = self._float_controls
+        ctrl = []
+        for ci in range(i, i + 4):
+            q = controls[ci][j]
+            for m in range(3):
+                q = qf.mul(q, qf.exp(links[ci][j + m], gamma[m]))
+            ctrl.append(q)
+        q = ctrl[0]
+        for m in range(3):
+            step = qf.mul(qf.conj(ctrl[m]), ctrl[m + 1])  # log takes the shortest arc
+            q = qf.mul(q, qf.exp(qf.log(step), beta_t[m]))
+        n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+        return [q[0] / n, q[1] / n, q[2] / n, q[3] / n]
+
+    @functools.cached_property
+    def _float_controls(self):
+        return self._inner_controls.tolist(), self._inner_links.tolist()
+
+
+class _Axis:
+    """Knots, cumulative basis and segment lookup of one grid axis."""
+
+    def __init__(self, times):
+        self.times = times
+        self.coeffs = cumulative_basis(extend_knots(times))
+        self.h = np.diff(times)
+        self.lo, self.hi = float(times[0]), float(times[-1])
+        self._list, self._h_list = times.tolist(), self.h.tolist()
+        self._coeff_list = self.coeffs.tolist()
+
+    def point(self, x: float):
+        """Segment and the three cumulative basis values at one ``x`` (Python floats)."""
+        seg = min(max(bisect.bisect_right(self._list, x) - 1, 0), len(self._list) - 2)
+        u = (x - self._list[seg]) / self._h_list[seg]
+        return seg, [c0 + u * (c1 + u * (c2 + u * c3)) for c0, c1, c2, c3 in self._coeff_list[seg]]
+
+    def segments(self, x):
+        seg = np.searchsorted(self.times, x, side="right") - 1
+        return np.clip(seg, 0, self.times.size - 2)
+
+    def basis(self, x, seg, order):
+        """Cumulative basis values and derivatives (order + 1, N, 3) at ``x``."""
+        h = self.h[seg]
+        return segment.basis_derivatives(self.coeffs[seg], (x - self.times[seg]) / h, h, order)
+
+
+def _along(q):
+    """Quaternions (m, n, 4) with signs continuous along axis 1 (the shortest-arc steps)."""
+    flips = np.cumsum(np.sum(q[:, 1:] * q[:, :-1], axis=2) < 0.0, axis=1) % 2
+    out = q.copy()
+    out[:, 1:][flips == 1] *= -1.0
+    return out
+
+
+def _fit(axis, data, boundary, rates, tol, what):
+    """Controls (m, n + 2, 4) of ``m`` curves on one axis (one batch of 1-D fits)."""
+    sols = solve_many(data, axis.coeffs, axis.h, boundary, rates, tol, _NEWTON_STEPS)
+    out = []
+    for k, sol in enumerate(sols):
+        c = sol.controls / np.linalg.norm(sol.controls, axis=1)[:, None]
+        c = quaternion.continuous_signs(c)
+        if sol.links is not None or np.max(np.linalg.norm(link_vectors(c), axis=1)) > _TAME:
+            raise ValueError(
+                f"{what} {k}: the fit needs links beyond the shortest arc (a control polygon "
+                "turning by more than pi); the surface takes tame data only: use more grid "
+                "points"
+            )
+        out.append(c)
+    return np.stack(out)
 
 
 def _rate(q, order, body):
@@ -237,13 +315,6 @@ def _hamilton(p, q):
         ],
         axis=1,
     )
-
-
-def _basis(curve, x, seg):
-    """Cumulative basis values and first two derivatives (3, N, 3) of ``curve`` at ``x``."""
-    h = curve._h[seg]
-    u = (x - curve.times[seg]) / h
-    return segment.basis_derivatives(curve._coeffs[seg], u, h, 2)
 
 
 def _boundary(boundary):
@@ -308,14 +379,3 @@ def _rates(bt, start, end, nr):
             raise ValueError(f"{name} must be finite with shape (nr, 3) = ({nr}, 3)")
         out.append(a)
     return out
-
-
-def _check_tame(curve: QuaternionBSpline, line: str) -> None:
-    links = curve._links
-    shortest = link_vectors(quaternion.continuous_signs(curve._controls))
-    free = not np.allclose(links, shortest, rtol=0.0, atol=1e-12)
-    if float(np.max(np.linalg.norm(links, axis=1))) > _TAME or free:
-        raise ValueError(
-            f"{line}: the fit needs links beyond the shortest arc (a control polygon turning "
-            "by more than pi); the surface takes tame data only: use more grid points"
-        )

@@ -180,3 +180,17 @@ def test_data_needing_free_links_are_refused():
     q = Rotation.random(24, random_state=3)
     with pytest.raises(ValueError, match="line .*beyond the shortest arc"):
         QuaternionSurface(t, r, q, boundary=("natural", "natural"))
+
+
+def test_the_float_path_of_one_query_equals_the_array_path():
+    s = _surface(9, 6, seed=4)
+    rng = np.random.default_rng(2)
+    for t, r in zip(rng.uniform(s.travel[0], s.travel[-1], 30),
+                    rng.uniform(s.rack[0], s.rack[-1], 30), strict=True):  # fmt: skip
+        one = s(float(t), float(r))
+        arr = s(np.array([t]), np.array([r]))
+        assert one.single and abs((one.inv() * arr[0]).magnitude()) <= 1e-15
+    assert angle_between(s(float(s.travel[-1]), float(s.rack[0])),
+                         s(s.travel[-1:], s.rack[:1])[0]) <= 1e-15  # fmt: skip
+    with pytest.raises(ValueError, match="travel query .* outside the grid"):
+        s(float(s.travel[-1]) + 1.0, 0.0)

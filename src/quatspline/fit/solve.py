@@ -31,7 +31,7 @@ from quatspline.fit.fixed_point import fixed_point, fixed_point_compiled
 from quatspline.fit.interpolation_fast import relative_angles
 from quatspline.fit.newton import newton, newton_compiled
 
-__all__ = ["Solution", "solve"]
+__all__ = ["Solution", "solve", "solve_many"]
 
 # Data steps (rad) above which the shortest-arc Newton is not tried: its links
 # would reach pi almost at once (random rotations); free links go straight on.
@@ -115,6 +115,27 @@ def solve(data, coeffs, h, boundary, solver, rates, tol, max_iter) -> Solution:
         except ConvergenceError as err:
             first = err
     return _free_links(data, a, b, start, end, tol, max_iter, first)
+
+
+def solve_many(data, coeffs, h, boundary, rates, tol, max_iter) -> list[Solution]:
+    """:func:`solve` (Newton) for many curves on the same knots, in one call.
+
+    ``data`` (m, n, 4): unit quaternions of each curve, each on the shortest
+    arc of its steps; ``rates`` None, or ``(start (m, 3), end (m, 3))`` for
+    ``"clamped"``. The knots' basis ``coeffs`` and spacings ``h`` are shared;
+    each curve is solved on the compiled path where numba is there. Raises
+    the first curve's :class:`ConvergenceError`, its message prefixed with
+    the curve's index.
+    """
+    out = []
+    for k in range(data.shape[0]):
+        pair = (None, None) if rates is None else (rates[0][k], rates[1][k])
+        try:
+            out.append(solve(data[k], coeffs, h, boundary, "newton", pair, tol, max_iter))
+        except ConvergenceError as err:
+            err.args = (f"curve {k}: {err.args[0]}", *err.args[1:])
+            raise
+    return out
 
 
 def _scaled_ends(data, start: EndCondition, end: EndCondition):

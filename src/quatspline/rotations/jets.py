@@ -1,7 +1,7 @@
 r"""Second-order jets in two variables: exact first and second partial derivatives.
 
 A jet of a quantity ``f(t, r)`` is the array ``[f, f_t, f_r, f_tt, f_tr, f_rr]``
-along a leading axis of length 6, carried through products and functions by
+along a leading axis of length 6 (length 1: the values alone, the same code), carried through products and functions by
 the chain rule, so a formula evaluated on jets gives its partial derivatives
 to rounding (no differences). Here the quantities are scalars (``(6, N)``),
 rotation vectors (``(6, N, 3)``) and scalar-last quaternions (``(6, N, 4)``).
@@ -38,16 +38,21 @@ _G = np.array(
 _Y_SERIES = 0.25
 
 
-def constant(value):
-    """Jet of a quantity that depends on neither variable."""
+def constant(value, size: int = 6):
+    """Jet of a quantity that depends on neither variable (``size`` 1: values only)."""
     value = np.asarray(value, dtype=float)
-    out = np.zeros((6, *value.shape))
+    out = np.zeros((size, *value.shape))
     out[0] = value
     return out
 
 
 def mul(a, b):
-    """Product of jets (broadcast over the trailing axes), Leibniz's rule."""
+    """Product of jets (broadcast over the trailing axes), Leibniz's rule.
+
+    Jets of length 1 (values only, no derivatives) multiply as values.
+    """
+    if a.shape[0] == 1:
+        return a * b
     return np.stack(
         [
             a[0] * b[0],
@@ -62,6 +67,8 @@ def mul(a, b):
 
 def compose(f, phi0, phi1, phi2):
     """Jet of ``phi(f)`` from ``phi``, ``phi'`` and ``phi''`` at ``f[0]``."""
+    if f.shape[0] == 1:
+        return phi0[None]
     return np.stack(
         [
             phi0,
