@@ -40,7 +40,9 @@ from __future__ import annotations
 
 import bisect
 import functools
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -59,6 +61,7 @@ INNER_BOUNDARIES = ("paper", "natural", "not-a-knot")
 ORDERS = ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))
 _TAME = np.pi - 1e-6  # largest link accepted (rad): the shortest arc, below pi
 _NEWTON_STEPS = 50  # per 1-D fit, as the curve's default
+SURFACE_FORMAT, SURFACE_VERSION = "quatspline.QuaternionSurface", 1
 
 
 class QuaternionSurface:
@@ -110,6 +113,8 @@ class QuaternionSurface:
         q = _rotations(rotations, t.size, r.size)
         rates = _rates(bt, start_rates, end_rates, r.size)
         self.travel, self.rack, self.boundary = t, r, (bt, br)
+        self.tol, self.metadata = float(tol), {}
+        self._data, self._rates = q, rates
         self._t, self._r = _Axis(t), _Axis(r)
         # Pass 1: the travel curve of every rack line; its controls c_i(r_b).
         lines = _fit(self._t, _along(q.transpose(1, 0, 2)), bt, rates, tol, "travel line")
@@ -122,6 +127,90 @@ class QuaternionSurface:
         at_nodes = self._jets(tt.ravel(), rr.ravel(), 1)[0]
         unit = at_nodes / np.linalg.norm(at_nodes, axis=1)[:, None]
         self.residual = float(np.max(relative_angles(unit, q.reshape(-1, 4))))
+
+    # ---------------------------------------------------------------- files
+    def save(self, path, metadata: dict | None = None) -> None:
+        """Write the surface as JSON (format ``quatspline.QuaternionSurface``, version 1).
+
+        Keys: ``format``, ``version``, ``travel``, ``rack``, ``quaternions``
+        (nt, nr, 4) scalar-last, ``boundary`` [travel, rack], ``start_rates``
+        and ``end_rates`` ((nr, 3) or null), ``tol``, ``state`` (``controls``
+        (nt + 2, nr + 2, 4): the rack curves' controls, ``links``
+        (nt + 2, nr + 1, 3) rad), ``residual`` and ``metadata``. Every float
+        is written with its shortest round-trip repr: :meth:`load` evaluates
+        bit-identically, without fitting again.
+        """
+        meta = dict(self.metadata if metadata is None else metadata)
+        rates = None if self._rates is None else [a.tolist() for a in self._rates]
+        doc = {
+            "format": SURFACE_FORMAT,
+            "version": SURFACE_VERSION,
+            "travel": self.travel.tolist(),
+            "rack": self.rack.tolist(),
+            "quaternions": self._data.tolist(),
+            "boundary": list(self.boundary),
+            "start_rates": None if rates is None else rates[0],
+            "end_rates": None if rates is None else rates[1],
+            "tol": self.tol,
+            "state": {
+                "controls": self._inner_controls.tolist(),
+                "links": self._inner_links.tolist(),
+            },
+            "residual": self.residual,
+            "metadata": meta,
+        }
+        try:
+            text = json.dumps(doc, allow_nan=False)
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"metadata must hold JSON values only: {err}") from None
+        Path(path).write_text(text + "\n", encoding="utf-8")
+
+    @classmethod
+    def load(cls, path) -> QuaternionSurface:
+        """Read a surface written by :meth:`save`; it evaluates bit-identically, unfitted.
+
+        Raises ValueError naming the file and the key for a corrupt file or a
+        newer format version.
+        """
+        try:
+            doc = json.loads(Path(path).read_text(encoding="utf-8"))
+        except json.JSONDecodeError as err:
+            raise ValueError(f"{path}: not a JSON file ({err})") from None
+        try:
+            if not isinstance(doc, dict) or doc.get("format") != SURFACE_FORMAT:
+                raise ValueError(f"format is not {SURFACE_FORMAT!r}")
+            if not isinstance(doc.get("version"), int) or doc["version"] > SURFACE_VERSION:
+                raise ValueError(
+                    f"version {doc.get('version')!r}: this quatspline reads up to "
+                    f"{SURFACE_VERSION}"
+                )
+            bt, br = _boundary(tuple(doc["boundary"]))
+            t = _grid(doc["travel"], "travel", 2)
+            r = _grid(doc["rack"], "rack", 2)
+            q = _rotations(doc["quaternions"], t.size, r.size)
+            rates = None
+            if doc["start_rates"] is not None:
+                rates = _rates(bt, doc["start_rates"], doc["end_rates"], r.size)
+            controls = np.asarray(doc["state"]["controls"], dtype=float)
+            links = np.asarray(doc["state"]["links"], dtype=float)
+            if controls.shape != (t.size + 2, r.size + 2, 4):
+                raise ValueError(f"state.controls has shape {controls.shape}")
+            if links.shape != (t.size + 2, r.size + 1, 3):
+                raise ValueError(f"state.links has shape {links.shape}")
+            if not (np.all(np.isfinite(controls)) and np.all(np.isfinite(links))):
+                raise ValueError("state holds non-finite values")
+        except (KeyError, TypeError) as err:
+            raise ValueError(f"{path}: surface file misses or mistypes {err}") from None
+        except ValueError as err:
+            raise ValueError(f"{path}: surface file: {err}") from None
+        self = cls.__new__(cls)
+        self.travel, self.rack, self.boundary = t, r, (bt, br)
+        self.tol, self.metadata = float(doc["tol"]), dict(doc["metadata"])
+        self._data, self._rates = q, rates
+        self._t, self._r = _Axis(t), _Axis(r)
+        self._inner_controls, self._inner_links = controls, links
+        self.residual = float(doc["residual"])
+        return self
 
     # ---------------------------------------------------------------- evaluation
     def __call__(self, t, r, order=(0, 0), frame: str = "body"):

@@ -194,3 +194,43 @@ def test_the_float_path_of_one_query_equals_the_array_path():
                          s(s.travel[-1:], s.rack[:1])[0]) <= 1e-15  # fmt: skip
     with pytest.raises(ValueError, match="travel query .* outside the grid"):
         s(float(s.travel[-1]) + 1.0, 0.0)
+
+
+def test_save_and_load_evaluate_bit_identically(tmp_path):
+    s = _surface(8, 5, seed=9, boundary=("natural", "paper"))
+    path = tmp_path / "map.json"
+    s.save(path, metadata={"geometry": "test"})
+    back = QuaternionSurface.load(path)
+    assert back.boundary == ("natural", "paper") and back.metadata == {"geometry": "test"}
+    rng = np.random.default_rng(0)
+    t = rng.uniform(s.travel[0], s.travel[-1], 50)
+    r = rng.uniform(s.rack[0], s.rack[-1], 50)
+    assert np.array_equal(back(t, r).as_quat(), s(t, r).as_quat())
+    for order in ORDERS:
+        assert np.array_equal(back(t, r, order), s(t, r, order))
+    assert back(1.0, 2.0).as_quat().tolist() == s(1.0, 2.0).as_quat().tolist()
+    assert back.residual == s.residual
+
+
+def test_load_refuses_corrupt_or_newer_files(tmp_path):
+    import json
+
+    s = _surface(5, 4, seed=1)
+    path = tmp_path / "map.json"
+    s.save(path)
+    doc = json.loads(path.read_text())
+    for change, match in [
+        ({"version": 2}, "version 2: this quatspline reads up to 1"),
+        ({"format": "other"}, "format is not"),
+        ({"state": {"controls": [[0.0]], "links": doc["state"]["links"]}}, "state.controls"),
+    ]:
+        bad = tmp_path / "bad.json"
+        bad.write_text(json.dumps(doc | change))
+        with pytest.raises(ValueError, match=match):
+            QuaternionSurface.load(bad)
+    bad.write_text(json.dumps({k: v for k, v in doc.items() if k != "rack"}))
+    with pytest.raises(ValueError, match="misses or mistypes 'rack'"):
+        QuaternionSurface.load(bad)
+    bad.write_text("{not json")
+    with pytest.raises(ValueError, match="not a JSON file"):
+        QuaternionSurface.load(bad)
