@@ -4,7 +4,8 @@ A jet of a quantity ``f(t, r)`` is the array ``[f, f_t, f_r, f_tt, f_tr, f_rr]``
 along a leading axis of length 6 (length 1: the values alone, the same code),
 carried through products and functions by the chain rule, so a formula
 evaluated on jets gives its partial derivatives to rounding (no differences).
-Here the quantities are scalars (``(6, N)``), rotation vectors (``(6, N, 3)``) and scalar-last quaternions (``(6, N, 4)``).
+Here the quantities are scalars (``(6, N)``), rotation vectors
+(``(6, N, 3)``) and scalar-last quaternions (``(6, N, 4)``).
 
 * products (:func:`mul`, :func:`quat_mul`) by Leibniz's rule;
 * a function ``phi(f)`` of a scalar jet from ``phi, phi', phi''`` at ``f``
