@@ -1,4 +1,6 @@
-"""The wheel-centre pose: orientation and position of the upright against travel.
+"""The wheel-centre pose: orientation and position of the upright against travel (and rack).
+
+:class:`PoseSurface` is the same for a travel x rack map (at the end).
 
 :class:`PoseSpline` fits a look-up table's orientations with
 :class:`~quatspline.QuaternionBSpline` and its wheel-centre positions (mm)
@@ -33,8 +35,10 @@ from scipy.interpolate import CubicSpline, PPoly
 
 from quatspline.rotations import validation
 from quatspline.spline import QuaternionBSpline
+from quatspline.surface import ORDERS as SURFACE_ORDERS
+from quatspline.surface import QuaternionSurface
 
-__all__ = ["POSE_FORMAT", "POSE_VERSION", "POSITION_BC", "PoseSpline"]
+__all__ = ["POSE_FORMAT", "POSE_VERSION", "POSITION_BC", "PoseSpline", "PoseSurface"]
 
 POSE_FORMAT = "quatspline-pose"
 POSE_VERSION = 1
@@ -269,3 +273,92 @@ class PoseSpline:
         except (KeyError, TypeError, ValueError) as exc:
             raise ValueError(f"{path}: corrupt pose data: {exc}") from None
         return self
+
+
+class PoseSurface:
+    """Orientation surface plus the wheel centre (mm) on the same travel x rack grid.
+
+    The orientation is a :class:`QuaternionSurface`; the wheel centre a C2
+    bicubic tensor-product spline, two passes of
+    :func:`scipy.interpolate.make_interp_spline` (per rack line along travel,
+    then each coefficient along rack) with the end conditions that match the
+    orientation's (``paper`` and ``natural``: natural; ``not-a-knot``;
+    ``clamped`` in travel: the wheel-centre velocities ``start_velocities``,
+    ``end_velocities`` (nr, 3), mm/mm). ``RectBivariateSpline`` has no such
+    end conditions.
+
+    Parameters
+    ----------
+    travel, rack, rotations, boundary, start_rates, end_rates, tol
+        As :class:`QuaternionSurface`.
+    wheel_centres : array_like, shape (nt, nr, 3)
+        Wheel-centre positions at the grid nodes, mm.
+    start_velocities, end_velocities : array_like, shape (nr, 3), optional
+        For a clamped travel boundary: d(wheel centre)/d(travel) at the ends.
+    """
+
+    def __init__(self, travel, rack, rotations, wheel_centres,
+                 boundary=("not-a-knot", "not-a-knot"), start_rates=None, end_rates=None,
+                 start_velocities=None, end_velocities=None, tol: float = 1e-14):  # fmt: skip
+        from scipy.interpolate import NdBSpline, make_interp_spline
+
+        self.orientation = QuaternionSurface(
+            travel, rack, rotations, boundary, start_rates, end_rates, tol
+        )
+        t, r = self.orientation.travel, self.orientation.rack
+        p = np.asarray(wheel_centres, dtype=float)
+        if p.shape != (t.size, r.size, 3) or not np.all(np.isfinite(p)):
+            raise ValueError(
+                f"wheel_centres must be finite with shape (nt, nr, 3) = ({t.size}, {r.size}, 3)"
+            )
+        bt, br = self.orientation.boundary
+        bc_r = "not-a-knot" if br == "not-a-knot" else "natural"
+        if bt == "clamped":
+            v = [np.asarray(x, dtype=float) for x in (start_velocities, end_velocities)]
+            if any(a.shape != (r.size, 3) for a in v):
+                raise ValueError("a clamped travel boundary needs start_velocities and "
+                                 f"end_velocities of shape (nr, 3) = ({r.size}, 3)")  # fmt: skip
+            lines = [make_interp_spline(t, p[:, b], k=3, bc_type=([(1, v[0][b])], [(1, v[1][b])]))
+                     for b in range(r.size)]  # fmt: skip
+        else:
+            if start_velocities is not None or end_velocities is not None:
+                raise ValueError("start_velocities and end_velocities apply only to clamped ends")
+            bc_t = "not-a-knot" if bt == "not-a-knot" else "natural"
+            lines = [make_interp_spline(t, p[:, b], k=3, bc_type=bc_t) for b in range(r.size)]
+        coef = np.stack([s.c for s in lines], axis=1)  # (mt, nr, 3)
+        across = make_interp_spline(r, coef.transpose(1, 0, 2), k=3, bc_type=bc_r)
+        c2 = across.c.transpose(1, 0, 2)  # (mt, mr, 3)
+        self._position = NdBSpline((lines[0].t, across.t), c2, 3)
+        self._wheel_centres = p
+
+    def __call__(self, t, r, order=(0, 0), frame: str = "body"):
+        """The orientation or its angular derivatives (:meth:`QuaternionSurface.__call__`)."""
+        return self.orientation(t, r, order, frame)
+
+    def wheel_centre(self, t, r, order=(0, 0)) -> np.ndarray:
+        """Wheel centre (mm) or its partial derivative ``order = (k_t, k_r)`` (mm/mm^k)."""
+        order = tuple(int(k) for k in np.atleast_1d(order))
+        if order not in SURFACE_ORDERS:
+            raise ValueError(f"order must be one of {list(SURFACE_ORDERS)}, got {order!r}")
+        tq, rq = np.broadcast_arrays(np.asarray(t, dtype=float), np.asarray(r, dtype=float))
+        scalar = tq.ndim == 0
+        tq, rq = np.atleast_1d(tq).ravel(), np.atleast_1d(rq).ravel()
+        self.orientation(tq, rq)  # the grid check, with its message
+        out = self._position(np.column_stack([tq, rq]), nu=order)
+        return out[0] if scalar else out
+
+    def pose(self, t, r):
+        """``(Rotation, wheel centre mm)`` at ``(t, r)``."""
+        return self.orientation(t, r), self.wheel_centre(t, r)
+
+    def velocity(self, t, r, frame: str = "body"):
+        """Rates and wheel-centre velocities per mm of travel and of rack at ``(t, r)``.
+
+        Returns ``(w_t, w_r, dc/dt, dc/dr)``; the rates in ``frame``.
+        """
+        return (
+            self.orientation(t, r, (1, 0), frame),
+            self.orientation(t, r, (0, 1), frame),
+            self.wheel_centre(t, r, (1, 0)),
+            self.wheel_centre(t, r, (0, 1)),
+        )

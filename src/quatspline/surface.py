@@ -34,6 +34,9 @@ Tame data only: every link between neighbouring controls is the shortest arc
 below pi, on every line of both passes (kinematic maps are far from it); data
 that would need the curve's free links raise ValueError naming the line.
 Quaternions scalar-last ``(x, y, z, w)``; angles in rad.
+
+Its length: one class, read together: its two fitting passes, the evaluation
+on jets (the same formula on Python floats for one query) and its file.
 """
 
 from __future__ import annotations
@@ -468,3 +471,4 @@ def _rates(bt, start, end, nr):
             raise ValueError(f"{name} must be finite with shape (nr, 3) = ({nr}, 3)")
         out.append(a)
     return out
+

@@ -234,3 +234,42 @@ def test_load_refuses_corrupt_or_newer_files(tmp_path):
     bad.write_text("{not json")
     with pytest.raises(ValueError, match="not a JSON file"):
         QuaternionSurface.load(bad)
+
+
+# Measured on bmw_e90_front, 17 x 9 nodes over +-80 mm x +-60 mm, 200 random points:
+# wheel centre 3.5e-3 mm (not-a-knot) and 0.068 mm (paper/natural ends, worse at the edges);
+# its travel and rack derivatives 1.5e-3 and 0.023. Bounds: twice those.
+POSE_BOUNDS = {
+    ("not-a-knot", "not-a-knot"): (7e-3, 3e-3),
+    ("paper", "natural"): (0.14, 0.05),
+}
+
+
+@pytest.mark.parametrize("boundary", list(POSE_BOUNDS))
+def test_pose_surface_on_the_steered_truth(boundary):
+    from conftest_paths import load_bmw
+
+    from quatspline.pose import PoseSurface
+
+    m = load_bmw()
+    t, r = np.linspace(-80.0, 80.0, 17), np.linspace(-60.0, 60.0, 9)
+    tt, rr = np.meshgrid(t, r, indexing="ij")
+    st = m.state(tt.ravel(), rr.ravel())
+    ps = PoseSurface(t, r, st.rotation, st.wheel_center.reshape(t.size, r.size, 3), boundary)
+    # at the nodes, the data (to rounding)
+    np.testing.assert_allclose(ps.wheel_centre(tt.ravel(), rr.ravel()), st.wheel_center,
+                               rtol=0, atol=1e-9)  # fmt: skip
+    # the orientation is the QuaternionSurface of the same data
+    x = np.random.default_rng(0).uniform([-80.0, -60.0], [80.0, 60.0], (200, 2))
+    same = QuaternionSurface(t, r, st.rotation, boundary)
+    rot, wc = ps.pose(x[:, 0], x[:, 1])
+    assert np.array_equal(rot.as_quat(), same(x[:, 0], x[:, 1]).as_quat())
+    # between the nodes, close to the exact truth and its partials
+    exact = m.state(x[:, 0], x[:, 1])
+    pos_bound, rate_bound = POSE_BOUNDS[boundary]
+    assert np.abs(wc - exact.wheel_center).max() < pos_bound
+    _, _, c_t, c_r = ps.velocity(x[:, 0], x[:, 1])
+    assert np.abs(c_t - exact.wheel_center_velocity).max() < rate_bound
+    assert np.abs(c_r - exact.wheel_center_rack_velocity).max() < rate_bound
+    with pytest.raises(ValueError, match=r"wheel_centres must be finite with shape"):
+        PoseSurface(t, r, st.rotation, np.zeros((t.size, r.size, 2)), boundary)
