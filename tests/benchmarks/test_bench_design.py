@@ -20,10 +20,10 @@ def _source(t):
 
 
 @pytest.mark.parametrize("tol", [1e-5, 1e-7, 1e-9])
-def test_bench_design_auto(benchmark, tol):
+def test_bench_design_auto(benchmark, tol, rounds):
     table = benchmark.pedantic(
         lambda: design_table(_source, (-80.0, 80.0), tol, rate=MODEL.angular_velocity),
-        rounds=3,
+        rounds=rounds,
         iterations=1,
     )
     benchmark.extra_info.update(kind="design", method=f"auto, tol {tol:g}", n=len(table.travel))
@@ -34,12 +34,12 @@ def test_bench_design_auto(benchmark, tol):
     "strategy, boundary",
     [("constant-angle", "paper"), ("equidistributed", "clamped"), ("adaptive", "not-a-knot")],
 )
-def test_bench_design_one(benchmark, strategy, boundary):
+def test_bench_design_one(benchmark, strategy, boundary, rounds):
     def run():
         d = Designer(_source, (-80.0, 80.0), rate=MODEL.angular_velocity)
         return d.design(1e-7, strategy, boundary)
 
-    table = benchmark.pedantic(run, rounds=3, iterations=1)
+    table = benchmark.pedantic(run, rounds=rounds, iterations=1)
     method = f"{strategy} {boundary}, tol 1e-07"
     benchmark.extra_info.update(kind="design", method=method, n=len(table.travel))
     assert table.max_error <= 1e-7

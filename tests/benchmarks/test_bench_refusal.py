@@ -19,14 +19,14 @@ CASES = [(15.0, 100.0, 0), (45.0, 100.0, 0), (170.0, 10.0, 1)]
 @pytest.mark.parametrize("n", [12, 100])
 @pytest.mark.parametrize("boundary", ["paper", "not-a-knot"])
 @pytest.mark.parametrize(("step_deg", "ratio", "seed"), CASES)
-def test_bench_refusal(benchmark, step_deg, ratio, seed, boundary, n):
+def test_bench_refusal(benchmark, step_deg, ratio, seed, boundary, n, rounds):
     t, r = synthetic_path(n, np.deg2rad(step_deg), ratio, seed)
 
     def refuse():
         with pytest.raises(ConvergenceError, match=f"knot spacing ratio {ratio:g} "):
             QuaternionBSpline(t, r, boundary=boundary)
 
-    benchmark.pedantic(refuse, rounds=3, iterations=1, warmup_rounds=1)
+    benchmark.pedantic(refuse, rounds=rounds, iterations=1, warmup_rounds=1)
     benchmark.extra_info.update(
         kind="refusal", method=f"{step_deg:g} deg, ratio {ratio:g}, {boundary}", n=len(t)
     )

@@ -142,7 +142,7 @@ def _fitter(method, t, r):
 
 
 @pytest.mark.parametrize("method,n", FIT_CASES)
-def test_fit(benchmark, monkeypatch, method, n):
+def test_fit(benchmark, monkeypatch, method, n, rounds):
     if method.endswith(NUMPY):
         monkeypatch.setenv(compiled.ENV, "0")
     elif method != REFERENCE and not compiled.enabled():
@@ -151,7 +151,7 @@ def test_fit(benchmark, monkeypatch, method, n):
     fit = _fitter(method, t, r)
     _label(benchmark, "fit", method, n)
     if method.removesuffix(NUMPY).endswith("fixed-point") and n >= 1000:
-        benchmark.pedantic(fit, rounds=3, iterations=1)
+        benchmark.pedantic(fit, rounds=rounds, iterations=1)
     else:
         fit()
         benchmark(fit)
