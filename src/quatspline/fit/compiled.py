@@ -33,35 +33,30 @@ _KINDS = {"paper": 0, "natural": 1, "clamped": 2, "not-a-knot": 3}
 
 
 @functools.cache
-def _load():
+def _load(free_links: bool = False):
+    # Written-out imports (not importlib): the study's source graph reads them.
     try:
-        from quatspline.fit import compiled_kernels
+        if free_links:
+            from quatspline.fit import free_links_kernels as module
+        else:
+            from quatspline.fit import compiled_kernels as module
     except ImportError:  # numba not installed
         return None
-    return compiled_kernels
+    return module
 
 
-@functools.cache
-def _load_free_links():
-    try:
-        from quatspline.fit import free_links_kernels
-    except ImportError:
-        return None
-    return free_links_kernels
+def _switched_on() -> bool:
+    return os.environ.get(ENV, "1").strip() != "0"
 
 
 def free_link_kernels():
     """The compiled free-link Newton module, or None (as :func:`kernels`)."""
-    if os.environ.get(ENV, "1").strip() == "0":
-        return None
-    return _load_free_links()
+    return _load(free_links=True) if _switched_on() else None
 
 
 def kernels():
     """The compiled kernels module, or None (numba missing, or ``QUATSPLINE_COMPILED=0``)."""
-    if os.environ.get(ENV, "1").strip() == "0":
-        return None
-    return _load()
+    return _load() if _switched_on() else None
 
 
 def enabled() -> bool:

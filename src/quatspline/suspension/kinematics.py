@@ -179,15 +179,8 @@ class SuspensionCorner:
         return self._map.travel_limits
 
     def _travel(self, travel) -> np.ndarray:
-        t = np.asarray(travel, dtype=float)
-        if t.ndim > 1:
-            raise ValueError(f"travel must be a scalar or 1-D array, got shape {t.shape}")
+        t = _finite_1d(travel, "travel")
         flat = np.atleast_1d(t)
-        bad = np.flatnonzero(~np.isfinite(flat))
-        if bad.size:
-            raise ValueError(
-                f"travel must be finite, got {float(flat[bad[0]])!r} at index {int(bad[0])}"
-            )
         lo, hi = self.travel_limits()
         out = np.flatnonzero((flat < lo) | (flat > hi))
         if out.size:
@@ -197,21 +190,9 @@ class SuspensionCorner:
             )
         return t
 
-    def _rack(self, rack) -> np.ndarray:
-        r = np.asarray(rack, dtype=float)
-        if r.ndim > 1:
-            raise ValueError(f"rack must be a scalar or 1-D array, got shape {r.shape}")
-        flat = np.atleast_1d(r)
-        bad = np.flatnonzero(~np.isfinite(flat))
-        if bad.size:
-            raise ValueError(
-                f"rack must be finite, got {float(flat[bad[0]])!r} at index {int(bad[0])}"
-            )
-        return r
-
     def _inputs(self, travel, rack):
         """Validated travel and rack broadcast together; flat (n,) copies and the shape."""
-        t, r = self._travel(travel), self._rack(rack)
+        t, r = self._travel(travel), _finite_1d(rack, "rack")
         try:
             t, r = np.broadcast_arrays(t, r)
         except ValueError:
@@ -428,6 +409,20 @@ class Reach:
 
     def __bool__(self) -> bool:
         return self.ok
+
+
+def _finite_1d(value, name) -> np.ndarray:
+    """``value`` as a finite float scalar or 1-D array (mm), else ValueError naming ``name``."""
+    x = np.asarray(value, dtype=float)
+    if x.ndim > 1:
+        raise ValueError(f"{name} must be a scalar or 1-D array, got shape {x.shape}")
+    flat = np.atleast_1d(x)
+    bad = np.flatnonzero(~np.isfinite(flat))
+    if bad.size:
+        raise ValueError(
+            f"{name} must be finite, got {float(flat[bad[0]])!r} at index {int(bad[0])}"
+        )
+    return x
 
 
 def _pair(value, name) -> tuple[float, float]:
