@@ -296,7 +296,7 @@ def geometry_comparison(error_csvs, summary_csv, stem, n, paper_method, labels=N
 
 def recording(
     geometry_yaml, curve_csv, errors_csv, out_rrd, title, datapoints_csv=None, paper_method=None,
-    model=None, pose=None,
+    model=None, pose=None, curve=None,
 ):  # fmt: skip
     """The rerun recording of one (geometry, n) case (:mod:`quatspline.study.recordings.fit_case`).
 
@@ -304,13 +304,13 @@ def recording(
     (``travel_mm, qx, qy, qz, qw``), written by :func:`fit_case`;
     ``datapoints_csv`` the paper method's look-up points (marked on the plot),
     ``paper_method`` its ``variant, boundary, solver`` (named in the text panel).
-    ``model`` and its ``pose`` at the truth samples, when the caller has them
-    (:func:`recordings`).
+    ``model``, its ``pose`` at the truth samples and the read ``curve``, when the
+    caller has them (:func:`recordings`).
     """
     from quatspline.study.recordings.fit_case import write_recording
     from quatspline.suspension import load_model
 
-    curve = pd.read_csv(curve_csv)
+    curve = pd.read_csv(curve_csv) if curve is None else curve
     errors = pd.read_csv(errors_csv)
     nu = errors[(errors.variant == "nonuniform") & (errors.solver == "newton")]
     model = load_model(geometry_yaml) if model is None else model
@@ -345,10 +345,12 @@ def recordings(geometry_yaml, cases, paper_method=None):
     model = load_model(geometry_yaml)
     pose = travel = None
     for case in cases:
-        t = pd.read_csv(case["curve_csv"]).travel_mm.to_numpy()
+        curve = pd.read_csv(case["curve_csv"])
+        t = curve.travel_mm.to_numpy()
         if travel is None or not np.array_equal(t, travel):
             travel, pose = t, model.pose(t)
-        recording(geometry_yaml, **case, paper_method=paper_method, model=model, pose=pose)
+        recording(geometry_yaml, **case, paper_method=paper_method, model=model, pose=pose,
+                  curve=curve)  # fmt: skip
 
 
 def report(
