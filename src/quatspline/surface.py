@@ -41,10 +41,8 @@ on jets (the same formula on Python floats for one query) and its file.
 
 from __future__ import annotations
 
-import bisect
 import functools
 import json
-import math
 from pathlib import Path
 
 import numpy as np
@@ -52,10 +50,11 @@ from scipy.spatial.transform import Rotation
 
 from quatspline.basis import segment
 from quatspline.basis.cumulative import cumulative_basis, extend_knots
+from quatspline.basis.surface_table import SurfaceTable
 from quatspline.fit.interpolation_fast import link_vectors, relative_angles
 from quatspline.fit.solve import solve_many
 from quatspline.rotations import jets, quaternion, validation
-from quatspline.rotations import quaternion_floats as qf
+from quatspline.rotations.scipy_rotations import from_unit_quat
 
 __all__ = ["QuaternionSurface"]
 
@@ -127,9 +126,9 @@ class QuaternionSurface:
         self._inner_links = np.stack([link_vectors(c) for c in curves])  # (nt + 2, nr + 1, 3)
         # Node residual: the surface at the grid nodes against the data.
         tt, rr = np.meshgrid(t, r, indexing="ij")
-        at_nodes = self._jets(tt.ravel(), rr.ravel(), 1)[0]
-        unit = at_nodes / np.linalg.norm(at_nodes, axis=1)[:, None]
-        self.residual = float(np.max(relative_angles(unit, q.reshape(-1, 4))))
+        at_nodes = np.empty((t.size * r.size, 4))
+        self._table.evaluate(tt.ravel(), rr.ravel(), at_nodes)
+        self.residual = float(np.max(relative_angles(at_nodes, q.reshape(-1, 4))))
 
     # ---------------------------------------------------------------- files
     def save(self, path, metadata: dict | None = None) -> None:
@@ -236,7 +235,7 @@ class QuaternionSurface:
             array of shape (N, 3) or (3,).
         """
         if order == (0, 0) and type(t) is float and type(r) is float:
-            return Rotation.from_quat(self._point(t, r))  # a simulation's per-step look-up
+            return from_unit_quat(self._point(t, r))  # a simulation's per-step look-up
         order = tuple(int(k) for k in np.atleast_1d(order))
         if order not in ORDERS:
             raise ValueError(f"order must be one of {list(ORDERS)}, got {order!r}")
@@ -251,10 +250,11 @@ class QuaternionSurface:
                     f"{name} query {x[bad[0]]!r} at index {int(bad[0])} is outside the grid "
                     f"[{grid[0]:g}, {grid[-1]:g}]"
                 )
-        q = self._jets(tq, rq, 1 if order == (0, 0) else 6)
         if order == (0, 0):
-            out = q[0] / np.linalg.norm(q[0], axis=1)[:, None]
-            return Rotation.from_quat(out[0] if scalar else out)
+            out = np.empty((tq.size, 4))
+            self._table.evaluate(tq, rq, out)
+            return from_unit_quat(out[0] if scalar else out)
+        q = self._jets(tq, rq)
         out = _rate(q, order, frame == "body")
         return out[0] if scalar else out
 
@@ -290,31 +290,19 @@ class QuaternionSurface:
 
     def _point(self, t: float, r: float):
         """The surface at one pair, on Python floats (the formula of :meth:`_jets`)."""
-        ta, ra = self._t, self._r
-        for name, x, axis in (("travel", t, ta), ("rack", r, ra)):
+        for name, x, axis in (("travel", t, self._t), ("rack", r, self._r)):
             if not axis.lo <= x <= axis.hi:
                 raise ValueError(
                     f"{name} query {x!r} at index 0 is outside the grid [{axis.lo:g}, {axis.hi:g}]"
                 )
-        i, beta_t = ta.point(t)
-        j, gamma = ra.point(r)
-        controls, links = self._float_controls
-        ctrl = []
-        for ci in range(i, i + 4):
-            q = controls[ci][j]
-            for m in range(3):
-                q = qf.mul(q, qf.exp(links[ci][j + m], gamma[m]))
-            ctrl.append(q)
-        q = ctrl[0]
-        for m in range(3):
-            step = qf.mul(qf.conj(ctrl[m]), ctrl[m + 1])  # log takes the shortest arc
-            q = qf.mul(q, qf.exp(qf.log(step), beta_t[m]))
-        n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
-        return [q[0] / n, q[1] / n, q[2] / n, q[3] / n]
+        return self._table.point(t, r)
 
     @functools.cached_property
-    def _float_controls(self):
-        return self._inner_controls.tolist(), self._inner_links.tolist()
+    def _table(self):
+        return SurfaceTable(
+            self.travel, self.rack, self._t.coeffs, self._r.coeffs,
+            self._inner_controls, self._inner_links,
+        )  # fmt: skip
 
 
 class _Axis:
@@ -325,14 +313,6 @@ class _Axis:
         self.coeffs = cumulative_basis(extend_knots(times))
         self.h = np.diff(times)
         self.lo, self.hi = float(times[0]), float(times[-1])
-        self._list, self._h_list = times.tolist(), self.h.tolist()
-        self._coeff_list = self.coeffs.tolist()
-
-    def point(self, x: float):
-        """Segment and the three cumulative basis values at one ``x`` (Python floats)."""
-        seg = min(max(bisect.bisect_right(self._list, x) - 1, 0), len(self._list) - 2)
-        u = (x - self._list[seg]) / self._h_list[seg]
-        return seg, [c0 + u * (c1 + u * (c2 + u * c3)) for c0, c1, c2, c3 in self._coeff_list[seg]]
 
     def segments(self, x):
         seg = np.searchsorted(self.times, x, side="right") - 1

@@ -273,3 +273,27 @@ def test_pose_surface_on_the_steered_truth(boundary):
     assert np.abs(c_r - exact.wheel_center_rack_velocity).max() < rate_bound
     with pytest.raises(ValueError, match=r"wheel_centres must be finite with shape"):
         PoseSurface(t, r, st.rotation, np.zeros((t.size, r.size, 2)), boundary)
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    nt=st.integers(4, 14),
+    nr=st.integers(4, 9),
+    seed=st.integers(0, 10**6),
+    boundary=st.sampled_from([("not-a-knot", "not-a-knot"), ("paper", "natural")]),
+)
+def test_the_fast_table_equals_the_jets(nt, nr, seed, boundary):
+    # The fast rotations (quatspline.basis.surface_table) against the reference
+    # formula on jets, at random pairs, on knot lines and at the corners. The two
+    # round differently (tangent half-angles against power series) over a product
+    # of seven rotations: 4e-15 rad is about 20 eps; measured at most 9e-16.
+    s = _surface(nt, nr, seed, boundary)
+    rng = np.random.default_rng(seed)
+    t = np.concatenate([rng.uniform(s.travel[0], s.travel[-1], 300), s.travel,
+                        np.full(nr, s.travel[-1])])  # fmt: skip
+    r = np.concatenate([rng.uniform(s.rack[0], s.rack[-1], 300), np.resize(s.rack, nt), s.rack])
+    ref = s._jets(t, r, 1)[0]
+    ref /= np.linalg.norm(ref, axis=1)[:, None]
+    assert angle_between(s(t, r), Rotation.from_quat(ref)).max() <= 4e-15
+    one = np.array([s(float(a), float(b)).as_quat() for a, b in zip(t[:40], r[:40], strict=True)])
+    assert angle_between(Rotation.from_quat(one), Rotation.from_quat(ref[:40])).max() <= 4e-15

@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-__all__ = ["SegmentTable", "evaluate_point", "point_rows"]
+__all__ = ["SegmentLookup", "SegmentTable", "evaluate_point", "point_rows"]
 
 _BLOCK = 4096  # measured best on a 2-core x86_64 box (cache-resident temporaries)
 _MAX_BINS = 1 << 20
@@ -92,6 +92,41 @@ class SegmentTable:
         cols[30] = ax * by - ay * bx
         self._table = np.ascontiguousarray(cols.T)
         self._times = times
+        self.segments = SegmentLookup(times).segments
+
+    def evaluate(self, t, order, out):
+        """Write quaternions (order 0, (N, 4)) or body rates (order 1, (N, 3)) into ``out``."""
+        for lo in range(0, t.size, _BLOCK):
+            tb = t[lo : lo + _BLOCK]
+            g = self._table[self.segments(tb)]
+            u = (tb - g[:, 0]) * g[:, 1]
+            phi = [
+                g[:, 2 + 4 * m]
+                + u * (g[:, 3 + 4 * m] + u * (g[:, 4 + 4 * m] + u * g[:, 5 + 4 * m]))
+                for m in range(3)
+            ]
+            if order == 0:
+                _rotation(g, phi, out[lo : lo + _BLOCK])
+            else:
+                dphi = [
+                    (g[:, 3 + 4 * m] + u * (2.0 * g[:, 4 + 4 * m] + u * (3.0 * g[:, 5 + 4 * m])))
+                    * g[:, 1]
+                    for m in range(3)
+                ]
+                _body_rate(g, phi, dphi, out[lo : lo + _BLOCK])
+
+
+class SegmentLookup:
+    """Segment index of query times on sorted knots, by a uniform grid of bins.
+
+    Parameters
+    ----------
+    times : ndarray (n,)
+        Strictly increasing knots.
+    """
+
+    def __init__(self, times):
+        self._times = times
         self._setup_bins(times)
 
     def _setup_bins(self, times):
@@ -129,27 +164,6 @@ class SegmentTable:
         b = self._bin_of(t, self._bin_scale, self._nbins)
         return self._bin_seg[b] + (t >= self._bin_knot[b])
 
-    def evaluate(self, t, order, out):
-        """Write quaternions (order 0, (N, 4)) or body rates (order 1, (N, 3)) into ``out``."""
-        for lo in range(0, t.size, _BLOCK):
-            tb = t[lo : lo + _BLOCK]
-            g = self._table[self.segments(tb)]
-            u = (tb - g[:, 0]) * g[:, 1]
-            phi = [
-                g[:, 2 + 4 * m]
-                + u * (g[:, 3 + 4 * m] + u * (g[:, 4 + 4 * m] + u * g[:, 5 + 4 * m]))
-                for m in range(3)
-            ]
-            if order == 0:
-                _rotation(g, phi, out[lo : lo + _BLOCK])
-            else:
-                dphi = [
-                    (g[:, 3 + 4 * m] + u * (2.0 * g[:, 4 + 4 * m] + u * (3.0 * g[:, 5 + 4 * m])))
-                    * g[:, 1]
-                    for m in range(3)
-                ]
-                _body_rate(g, phi, dphi, out[lo : lo + _BLOCK])
-
 
 def _norm_and_axis(x, y, z):
     """Norms and unit axes of rotation vectors given by components (any axis if zero)."""
@@ -163,9 +177,12 @@ def _norm_and_axis(x, y, z):
 
 
 def _rotation(g, phi, out):
-    s1, c1 = np.sin(phi[0]), np.cos(phi[0])
-    s2, c2 = np.sin(phi[1]), np.cos(phi[1])
-    s3, c3 = np.sin(phi[2]), np.cos(phi[2])
+    _rotation_from_sin_cos(g, [(np.sin(p), np.cos(p)) for p in phi], out)
+
+
+def _rotation_from_sin_cos(g, sin_cos, out):
+    """The segment's quaternions from ``sin`` and ``cos`` of its three half-angles."""
+    (s1, c1), (s2, c2), (s3, c3) = sin_cos
     n1x, n1y, n1z, n2x, n2y, n2z, n3x, n3y, n3z = (g[:, k] for k in range(18, 27))
     d12, m12x, m12y, m12z = (g[:, k] for k in range(27, 31))
     # e1 e2 with pure axes: w = c1 c2 - s1 s2 n1.n2, v = c2 s1 n1 + c1 s2 n2 + s1 s2 n1 x n2.

@@ -261,20 +261,25 @@ def _measure(state, f, start, end, ends=None):
 ROUNDING_FLOOR = 100.0
 
 
-def newton_compiled(controls, data, a, b, start: EndCondition, end: EndCondition, tol, max_iter):
+def newton_compiled(controls, data, a, b, start: EndCondition, end: EndCondition, tol, max_iter,
+                    ends=None):  # fmt: skip
     """:func:`newton` as the compiled loop; None where numba is off or the loop fails.
 
     The same steps and stopping rules (:mod:`quatspline.fit.compiled_kernels`).
     A failed compiled solve returns None: :func:`newton` then gives the
-    documented error, or the free links take over.
+    documented error, or the free links take over. ``ends``: the conditions'
+    :func:`~quatspline.fit.compiled.newton_arguments`, when the caller shares
+    them between curves.
     """
     kernels = compiled.kernels()
     if kernels is None:
         return None
     m = data.shape[0] + 2
+    if ends is None:
+        ends = compiled.newton_arguments(start, end)
     status, q, it, hist = kernels.newton(
         np.ascontiguousarray(controls, dtype=float), np.ascontiguousarray(data), a, b,
-        compiled.newton_arguments(start, end), _bandwidth(start, end, m), float(tol),
+        ends, _bandwidth(start, end, m), float(tol),
         int(max_iter), MAX_LINK_ANGLE, ROUNDING_FLOOR,
     )  # fmt: skip
     if status == kernels.LINK_NEAR_PI:  # the same steps as the numpy path: its error

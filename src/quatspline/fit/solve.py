@@ -25,7 +25,7 @@ import numpy as np
 
 from quatspline.basis.cumulative import interpolation_weights
 from quatspline.errors import ConvergenceError, CurveWarning
-from quatspline.fit import free_links
+from quatspline.fit import compiled, free_links
 from quatspline.fit.end_conditions import EndCondition, paper_end_controls
 from quatspline.fit.fixed_point import fixed_point, fixed_point_compiled
 from quatspline.fit.interpolation_fast import relative_angles
@@ -122,13 +122,36 @@ def solve_many(data, coeffs, h, boundary, rates, tol, max_iter) -> list[Solution
 
     ``data`` (m, n, 4): unit quaternions of each curve, each on the shortest
     arc of its steps; ``rates`` None, or ``(start (m, 3), end (m, 3))`` for
-    ``"clamped"``. The knots' basis ``coeffs`` and spacings ``h`` are shared;
-    each curve is solved on the compiled path where numba is there. Raises
-    the first curve's :class:`ConvergenceError`, its message prefixed with
-    the curve's index.
+    ``"clamped"``. The knots' basis ``coeffs`` and spacings ``h`` are shared,
+    and so are, for natural and not-a-knot ends, the end conditions: each
+    curve is then one call of the compiled Newton where numba is there. Any
+    curve that loop does not solve (and every paper or clamped curve) takes
+    :func:`solve`'s whole path, with the same results. Raises the first
+    curve's :class:`ConvergenceError`, its message prefixed with the curve's
+    index.
     """
+    m, n = data.shape[:2]
+    shared = ends = None
+    if boundary in ("natural", "not-a-knot") and compiled.enabled():
+        a, b = interpolation_weights(coeffs)
+        shared = tuple(EndCondition(boundary, side, coeffs, h) for side in ("start", "end"))
+        ends = compiled.newton_arguments(*shared)
+        flat = data.reshape(-1, 4)
+        steps = relative_angles(flat[:-1], flat[1:]).reshape(-1)
+        steps = np.append(steps, 0.0).reshape(m, n)[:, :-1]  # the steps within each curve
+        tame = np.max(steps, axis=1, initial=0.0) <= SHORTEST_ARC_STEPS
     out = []
-    for k in range(data.shape[0]):
+    for k in range(m):
+        if shared is not None and tame[k]:
+            q_start, q_end = paper_end_controls(data[k])
+            guess = np.concatenate([np.array(q_start)[None], data[k], np.array(q_end)[None]])
+            try:
+                result = newton_compiled(guess, data[k], a, b, *shared, tol, max_iter, ends)
+            except ConvergenceError:
+                result = None  # solve() below gives its error or its free links
+            if result is not None:
+                out.append(Solution(result.controls, None, result.iterations, result.history))
+                continue
         pair = (None, None) if rates is None else (rates[0][k], rates[1][k])
         try:
             out.append(solve(data[k], coeffs, h, boundary, "newton", pair, tol, max_iter))

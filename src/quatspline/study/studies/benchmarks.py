@@ -31,6 +31,9 @@ GROUPS = {
     "point_rate": "query times per call",
     "design": "table points designed",
     "refusal": "data points (no tame curve: the time to refuse)",
+    "surface_evaluate": "query pairs (the surface) or times (the curves)",
+    "surface_point": "query pairs or times per call",
+    "surface_fit": "grid nodes (travel x rack)",
 }
 COLUMNS = ["group", "method", "n", "median_s", "min_s", "rounds", "ratio_vs_scipy"]
 # One colour per method (numpy-path twins share it) across the panels, in the
