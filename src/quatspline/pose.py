@@ -25,7 +25,10 @@ Files: :meth:`PoseSpline.save` writes the orientation spline's own JSON file
 (:meth:`QuaternionBSpline.save`) and puts the position fit under its
 ``metadata["pose"]`` (format :data:`POSE_FORMAT`, version
 :data:`POSE_VERSION`): the data travels, the bc, and the piecewise-polynomial
-coefficients of the fitted cubic, so a loaded pose evaluates bit-identically.
+coefficients of the fitted cubic, so a loaded pose evaluates bit-identically;
+:meth:`PoseSurface.save` does the same on the surface's file.
+
+Its length: the curve's pose and the map's, read together, each with its file.
 """
 
 from __future__ import annotations
@@ -38,10 +41,14 @@ from quatspline.spline import QuaternionBSpline
 from quatspline.surface import ORDERS as SURFACE_ORDERS
 from quatspline.surface import QuaternionSurface
 
-__all__ = ["POSE_FORMAT", "POSE_VERSION", "POSITION_BC", "PoseSpline", "PoseSurface"]
+__all__ = [
+    "POSE_FORMAT", "POSE_SURFACE_FORMAT", "POSE_VERSION", "POSITION_BC", "PoseSpline",
+    "PoseSurface",
+]  # fmt: skip
 
 POSE_FORMAT = "quatspline-pose"
 POSE_VERSION = 1
+POSE_SURFACE_FORMAT = "quatspline-pose-surface"
 #: The CubicSpline end condition of the position for each orientation boundary.
 POSITION_BC = {
     "paper": "natural",
@@ -291,45 +298,61 @@ class PoseSurface:
     ----------
     travel, rack, rotations, boundary, start_rates, end_rates, tol
         As :class:`QuaternionSurface`.
-    wheel_centres : array_like, shape (nt, nr, 3)
-        Wheel-centre positions at the grid nodes, mm.
+    wheel_centres : array_like, shape (nt, nr, 3), optional
+        Wheel-centre positions at the grid nodes, mm (None: orientation only).
     start_velocities, end_velocities : array_like, shape (nr, 3), optional
         For a clamped travel boundary: d(wheel centre)/d(travel) at the ends.
     """
 
-    def __init__(self, travel, rack, rotations, wheel_centres,
+    def __init__(self, travel, rack, rotations, wheel_centres=None,
                  boundary=("not-a-knot", "not-a-knot"), start_rates=None, end_rates=None,
                  start_velocities=None, end_velocities=None, tol: float = 1e-14):  # fmt: skip
-        from scipy.interpolate import NdBSpline, make_interp_spline
-
         self.orientation = QuaternionSurface(
             travel, rack, rotations, boundary, start_rates, end_rates, tol
         )
+        self.metadata = None
+        self._position = self._wheel_centres = None
+        if wheel_centres is None:
+            if start_velocities is not None or end_velocities is not None:
+                raise ValueError("start_velocities and end_velocities need wheel_centres")
+            return
         t, r = self.orientation.travel, self.orientation.rack
         p = np.asarray(wheel_centres, dtype=float)
         if p.shape != (t.size, r.size, 3) or not np.all(np.isfinite(p)):
             raise ValueError(
                 f"wheel_centres must be finite with shape (nt, nr, 3) = ({t.size}, {r.size}, 3)"
             )
-        bt, br = self.orientation.boundary
-        bc_r = "not-a-knot" if br == "not-a-knot" else "natural"
-        if bt == "clamped":
-            v = [np.asarray(x, dtype=float) for x in (start_velocities, end_velocities)]
-            if any(a.shape != (r.size, 3) for a in v):
-                raise ValueError("a clamped travel boundary needs start_velocities and "
-                                 f"end_velocities of shape (nr, 3) = ({r.size}, 3)")  # fmt: skip
-            lines = [make_interp_spline(t, p[:, b], k=3, bc_type=([(1, v[0][b])], [(1, v[1][b])]))
-                     for b in range(r.size)]  # fmt: skip
-        else:
-            if start_velocities is not None or end_velocities is not None:
-                raise ValueError("start_velocities and end_velocities apply only to clamped ends")
-            bc_t = "not-a-knot" if bt == "not-a-knot" else "natural"
-            lines = [make_interp_spline(t, p[:, b], k=3, bc_type=bc_t) for b in range(r.size)]
-        coef = np.stack([s.c for s in lines], axis=1)  # (mt, nr, 3)
-        across = make_interp_spline(r, coef.transpose(1, 0, 2), k=3, bc_type=bc_r)
-        c2 = across.c.transpose(1, 0, 2)  # (mt, mr, 3)
-        self._position = NdBSpline((lines[0].t, across.t), c2, 3)
+        self._position = _bicubic(t, r, p, self.orientation.boundary, start_velocities,
+                                  end_velocities)  # fmt: skip
         self._wheel_centres = p
+
+    @classmethod
+    def from_table(cls, table, boundary=("not-a-knot", "not-a-knot"), tol: float = 1e-14):
+        """Fit a :class:`~quatspline.map_tables.MapTable` (wheel centre when it has one).
+
+        A clamped travel boundary takes the table's body rates and wheel-centre
+        velocities on the first and last travel line.
+        """
+        kw = {}
+        if boundary[0] == "clamped":
+            if table.body_rate is None:
+                raise ValueError(
+                    "a clamped travel boundary needs the columns wx_body, wy_body, wz_body"
+                )
+            kw = {"start_rates": table.body_rate[0], "end_rates": table.body_rate[-1]}
+            if table.wheel_centre is not None:
+                if table.wheel_centre_rate is None:
+                    raise ValueError("a clamped travel boundary with wheel centres needs the "
+                                     "columns wc_vx, wc_vy, wc_vz")  # fmt: skip
+                kw.update(start_velocities=table.wheel_centre_rate[0],
+                          end_velocities=table.wheel_centre_rate[-1])  # fmt: skip
+        return cls(table.travel, table.rack, table.rotation, table.wheel_centre, boundary,
+                   tol=tol, **kw)  # fmt: skip
+
+    @property
+    def has_position(self) -> bool:
+        """Whether the surface carries the wheel centre."""
+        return self._position is not None
 
     def __call__(self, t, r, order=(0, 0), frame: str = "body"):
         """The orientation or its angular derivatives (:meth:`QuaternionSurface.__call__`)."""
@@ -343,22 +366,112 @@ class PoseSurface:
         tq, rq = np.broadcast_arrays(np.asarray(t, dtype=float), np.asarray(r, dtype=float))
         scalar = tq.ndim == 0
         tq, rq = np.atleast_1d(tq).ravel(), np.atleast_1d(rq).ravel()
+        if self._position is None:
+            raise ValueError("this pose surface has no wheel centre")
         self.orientation(tq, rq)  # the grid check, with its message
         out = self._position(np.column_stack([tq, rq]), nu=order)
         return out[0] if scalar else out
 
     def pose(self, t, r):
-        """``(Rotation, wheel centre mm)`` at ``(t, r)``."""
-        return self.orientation(t, r), self.wheel_centre(t, r)
+        """``(Rotation, wheel centre mm)`` at ``(t, r)``; None without a wheel centre."""
+        return self.orientation(t, r), (self.wheel_centre(t, r) if self.has_position else None)
 
     def velocity(self, t, r, frame: str = "body"):
         """Rates and wheel-centre velocities per mm of travel and of rack at ``(t, r)``.
 
         Returns ``(w_t, w_r, dc/dt, dc/dr)``; the rates in ``frame``.
         """
+        has = self.has_position
         return (
             self.orientation(t, r, (1, 0), frame),
             self.orientation(t, r, (0, 1), frame),
-            self.wheel_centre(t, r, (1, 0)),
-            self.wheel_centre(t, r, (0, 1)),
+            self.wheel_centre(t, r, (1, 0)) if has else None,
+            self.wheel_centre(t, r, (0, 1)) if has else None,
         )
+
+    # Files ---------------------------------------------------------------------------------
+
+    def save(self, path, metadata: dict | None = None) -> None:
+        """Write the surface file (:meth:`QuaternionSurface.save`), the wheel centre in metadata.
+
+        ``metadata["pose"]`` holds format :data:`POSE_SURFACE_FORMAT`: the
+        bicubic's knots per axis and coefficients (mt, mr, 3) in mm, or null;
+        ``metadata`` (JSON values) goes under ``metadata["user"]``. A loaded
+        pose evaluates bit-identically.
+        """
+        pos = None
+        if self._position is not None:
+            kt, kr = self._position.t
+            pos = {"units": "mm", "knots": [kt.tolist(), kr.tolist()],
+                   "coefficients": self._position.c.tolist(),
+                   "nodes": self._wheel_centres.tolist()}  # fmt: skip
+        meta = {"pose": {"format": POSE_SURFACE_FORMAT, "version": POSE_VERSION,
+                         "position": pos}}  # fmt: skip
+        if metadata is not None:
+            meta["user"] = metadata
+        self.orientation.save(path, metadata=meta)
+
+    @classmethod
+    def load(cls, path) -> PoseSurface:
+        """Read a file written by :meth:`save` (or a plain :class:`QuaternionSurface` file).
+
+        Raises
+        ------
+        ValueError
+            For a corrupt file or a newer format version, naming the file.
+        """
+        from scipy.interpolate import NdBSpline
+
+        orientation = QuaternionSurface.load(path)
+        meta = orientation.metadata if isinstance(orientation.metadata, dict) else {}
+        self = cls.__new__(cls)
+        self.orientation, self.metadata = orientation, meta.get("user")
+        self._position = self._wheel_centres = None
+        pose = meta.get("pose")
+        if pose is None:
+            return self
+        try:
+            if pose["format"] != POSE_SURFACE_FORMAT:
+                raise ValueError(f"metadata 'pose' has format {pose['format']!r}")
+            version = pose["version"]
+            if not isinstance(version, int) or not 1 <= version <= POSE_VERSION:
+                raise ValueError(f"pose version {version!r}: this quatspline reads up to "
+                                 f"{POSE_VERSION}")  # fmt: skip
+            pos = pose["position"]
+            if pos is not None:
+                kt, kr = (np.asarray(k, dtype=float) for k in pos["knots"])
+                c = np.asarray(pos["coefficients"], dtype=float)
+                nodes = np.asarray(pos["nodes"], dtype=float)
+                nt, nr = orientation.travel.size, orientation.rack.size
+                if c.shape != (kt.size - 4, kr.size - 4, 3) or nodes.shape != (nt, nr, 3):
+                    raise ValueError(f"position coefficients of shape {c.shape}")
+                if not (np.all(np.isfinite(c)) and np.all(np.isfinite(nodes))):
+                    raise ValueError("position holds non-finite values")
+                self._position = NdBSpline((kt, kr), c, 3)
+                self._wheel_centres = nodes
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ValueError(f"{path}: corrupt pose data: {exc}") from None
+        return self
+
+
+def _bicubic(t, r, p, boundary, start_velocities, end_velocities):
+    """The wheel centre's C2 bicubic: per rack line along travel, then along rack."""
+    from scipy.interpolate import NdBSpline, make_interp_spline
+
+    bt, br = boundary
+    bc_r = "not-a-knot" if br == "not-a-knot" else "natural"
+    if bt == "clamped":
+        v = [np.asarray(x, dtype=float) for x in (start_velocities, end_velocities)]
+        if any(a.shape != (r.size, 3) for a in v):
+            raise ValueError("a clamped travel boundary needs start_velocities and "
+                             f"end_velocities of shape (nr, 3) = ({r.size}, 3)")  # fmt: skip
+        lines = [make_interp_spline(t, p[:, b], k=3, bc_type=([(1, v[0][b])], [(1, v[1][b])]))
+                 for b in range(r.size)]  # fmt: skip
+    else:
+        if start_velocities is not None or end_velocities is not None:
+            raise ValueError("start_velocities and end_velocities apply only to clamped ends")
+        bc_t = "not-a-knot" if bt == "not-a-knot" else "natural"
+        lines = [make_interp_spline(t, p[:, b], k=3, bc_type=bc_t) for b in range(r.size)]
+    coef = np.stack([s.c for s in lines], axis=1)  # (mt, nr, 3)
+    across = make_interp_spline(r, coef.transpose(1, 0, 2), k=3, bc_type=bc_r)
+    return NdBSpline((lines[0].t, across.t), across.c.transpose(1, 0, 2), 3)

@@ -247,7 +247,7 @@ class QuaternionSurface:
             bad = np.flatnonzero(~((x >= grid[0]) & (x <= grid[-1])))
             if bad.size:
                 raise ValueError(
-                    f"{name} query {x[bad[0]]!r} at index {int(bad[0])} is outside the grid "
+                    f"{name} query {float(x[bad[0]])!r} at index {int(bad[0])} is outside the grid "
                     f"[{grid[0]:g}, {grid[-1]:g}]"
                 )
         if order == (0, 0):

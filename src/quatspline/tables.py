@@ -245,58 +245,87 @@ def read_table(
     TableError
         Naming the file and the line or column of the problem.
     """
-    path = Path(path)
-    if euler is not None:
-        if orientation not in (None, "euler"):
-            raise ValueError(f"euler={euler!r} contradicts orientation={orientation!r}")
-        orientation = "euler"
-    if scalar_first and orientation not in (None, "quaternion"):
-        raise ValueError("scalar_first applies only to quaternion columns")
-    if degrees and orientation != "euler":
-        raise ValueError("degrees applies only to Euler angles (give euler=SEQ)")
-    header, rows = _read_rows(path)
-    kind = _orientation_kind(header, orientation)
-    if kind == "quaternion":
-        default = ("qw", "qx", "qy", "qz") if scalar_first else QUATERNION_COLUMNS
-        what = "quaternion, scalar-first" if scalar_first else "quaternion, scalar-last"
-    elif kind == "matrix":
-        default, what = MATRIX_COLUMNS, "rotation matrix, row-major"
-    else:
-        default, what = EULER_COLUMNS, f"Euler angles {euler}"
-    names = tuple(default if columns is None else columns)
-    if len(names) != len(default):
-        raise ValueError(f"{what} needs {len(default)} column names, got {len(names)}: {names}")
-    i_time = _find(path, header, [time_column], "travel, mm")
-    i_rot = _find(path, header, names, what)
-    if len(rows) < min_rows:
-        raise TableError(f"{path}: {len(rows)} data rows, need at least {min_rows}")
-    travel = _numbers(path, header, rows, i_time)[:, 0]
+    parts = _Parts(path, time_column, orientation, columns, scalar_first, euler, degrees, min_rows)
+    travel = parts.travel
     step = np.diff(travel)
     if np.any(step <= 0.0):
         k = int(np.flatnonzero(step <= 0.0)[0])
+        rows = parts.rows
         raise TableError(
-            f"{path}, line {rows[k + 1][0]}, column {time_column!r}: travel "
+            f"{parts.path}, line {rows[k + 1][0]}, column {time_column!r}: travel "
             f"{float(travel[k + 1])!r} after {float(travel[k])!r} (line {rows[k][0]}); travel "
             "must be strictly increasing"
         )
-    raw = _numbers(path, header, rows, i_rot)
-    rotation = _rotations(path, header, rows, i_rot, kind, raw, scalar_first, euler, degrees)
-    optional = {}
-    for key, cols in (
-        ("wheel_centre", WHEEL_CENTRE_COLUMNS),
-        ("body_rate", BODY_RATE_COLUMNS),
-        ("wheel_centre_rate", WHEEL_CENTRE_RATE_COLUMNS),
-    ):
-        present = [c in header for c in cols]
-        if any(present) and not all(present):
-            missing = [c for c, p in zip(cols, present, strict=True) if not p]
-            raise TableError(
-                f"{path}: has {', '.join(c for c in cols if c in header)} but not "
-                f"{', '.join(missing)} (all three or none)"
+    return Table(
+        str(parts.path), travel, parts.rotation(), time_column=time_column, **parts.optional()
+    )
+
+
+class _Parts:
+    """A table file read and its columns found: what :func:`read_table` and maps share."""
+
+    def __init__(self, path, time_column, orientation, columns, scalar_first, euler, degrees,
+                 min_rows):  # fmt: skip
+        path = Path(path)
+        if euler is not None:
+            if orientation not in (None, "euler"):
+                raise ValueError(f"euler={euler!r} contradicts orientation={orientation!r}")
+            orientation = "euler"
+        if scalar_first and orientation not in (None, "quaternion"):
+            raise ValueError("scalar_first applies only to quaternion columns")
+        if degrees and orientation != "euler":
+            raise ValueError("degrees applies only to Euler angles (give euler=SEQ)")
+        header, rows = _read_rows(path)
+        kind = _orientation_kind(header, orientation)
+        if kind == "quaternion":
+            default = ("qw", "qx", "qy", "qz") if scalar_first else QUATERNION_COLUMNS
+            what = "quaternion, scalar-first" if scalar_first else "quaternion, scalar-last"
+        elif kind == "matrix":
+            default, what = MATRIX_COLUMNS, "rotation matrix, row-major"
+        else:
+            default, what = EULER_COLUMNS, f"Euler angles {euler}"
+        names = tuple(default if columns is None else columns)
+        if len(names) != len(default):
+            raise ValueError(
+                f"{what} needs {len(default)} column names, got {len(names)}: {names}"
             )
-        if all(present):
-            optional[key] = _numbers(path, header, rows, _find(path, header, cols, key))
-    return Table(str(path), travel, rotation, time_column=time_column, **optional)
+        i_time = _find(path, header, [time_column], "travel, mm")
+        self._i_rot = _find(path, header, names, what)
+        if len(rows) < min_rows:
+            raise TableError(f"{path}: {len(rows)} data rows, need at least {min_rows}")
+        self.path, self.header, self.rows = path, header, rows
+        self._kind, self._flags = kind, (scalar_first, euler, degrees)
+        self.travel = _numbers(path, header, rows, i_time)[:, 0]
+
+    def column(self, name: str, why: str) -> np.ndarray:
+        """One more numeric column by name (e.g. the rack travel of a map)."""
+        return _numbers(self.path, self.header, self.rows, _find(self.path, self.header,
+                                                                 [name], why))[:, 0]  # fmt: skip
+
+    def rotation(self) -> Rotation:
+        path, header, rows, idx = self.path, self.header, self.rows, self._i_rot
+        raw = _numbers(path, header, rows, idx)
+        return _rotations(path, header, rows, idx, self._kind, raw, *self._flags)
+
+    def optional(self) -> dict:
+        """The optional column groups present (wheel centre, end rates), (n, 3) each."""
+        path, header, rows = self.path, self.header, self.rows
+        optional = {}
+        for key, cols in (
+            ("wheel_centre", WHEEL_CENTRE_COLUMNS),
+            ("body_rate", BODY_RATE_COLUMNS),
+            ("wheel_centre_rate", WHEEL_CENTRE_RATE_COLUMNS),
+        ):
+            present = [c in header for c in cols]
+            if any(present) and not all(present):
+                missing = [c for c, p in zip(cols, present, strict=True) if not p]
+                raise TableError(
+                    f"{path}: has {', '.join(c for c in cols if c in header)} but not "
+                    f"{', '.join(missing)} (all three or none)"
+                )
+            if all(present):
+                optional[key] = _numbers(path, header, rows, _find(path, header, cols, key))
+        return optional
 
 
 def _rotations(path, header, rows, idx, kind, raw, scalar_first, euler, degrees) -> Rotation:

@@ -6,8 +6,12 @@ from quatspline.cli import CommandError
 from quatspline.errors import ConvergenceError
 from quatspline.fit.end_conditions import BOUNDARIES
 from quatspline.spline import SOLVERS
+from quatspline.surface import INNER_BOUNDARIES as RACK_BOUNDARIES
 
-__all__ = ["add_fit_options", "add_table_options", "fit_pose", "read_user_table"]
+__all__ = [
+    "add_fit_options", "add_table_options", "fit_map", "fit_pose", "is_map", "map_boundary",
+    "read_user_map", "read_user_table",
+]  # fmt: skip
 
 
 def add_table_options(parser, what: str = "TABLE.csv") -> None:
@@ -55,6 +59,12 @@ def add_table_options(parser, what: str = "TABLE.csv") -> None:
     g.add_argument(
         "--degrees", action="store_true", help="Euler angles are in degrees (default rad)"
     )
+    g.add_argument(
+        "--rack-column",
+        metavar="NAME",
+        help="a steered map's rack-travel column, mm (a table with a rack_mm column is a map "
+        "without this option); the rows form a full travel x rack grid in any order",
+    )
 
 
 def add_fit_options(parser) -> None:
@@ -71,6 +81,12 @@ def add_fit_options(parser) -> None:
         choices=SOLVERS,
         default="newton",
         help="control-point solver (default newton; fixed-point = eq. 14, boundary paper only)",
+    )
+    parser.add_argument(
+        "--rack-boundary",
+        choices=RACK_BOUNDARIES,
+        help="a map's end condition in rack (paper, natural, not-a-knot; default the travel "
+        "--boundary where it applies, else not-a-knot); --boundary is then the travel's",
     )
 
 
@@ -136,5 +152,40 @@ def fit_pose(table, boundary, solver):
     except ConvergenceError as exc:
         raise CommandError(f"{table.path}: the {solver} solver did not converge: {exc}") from None
     except ValueError as exc:
+        msg = str(exc)
+        raise CommandError(msg if msg.startswith(table.path) else f"{table.path}: {msg}") from None
+
+
+def is_map(path, args) -> bool:
+    """Whether the table is a steered map: ``--rack-column`` given, or a ``rack_mm`` column."""
+    from quatspline.map_tables import RACK_COLUMN, has_rack_column
+
+    return args.rack_column is not None or has_rack_column(path, RACK_COLUMN)
+
+
+def read_user_map(path, args):
+    """The steered map at ``path`` (:class:`~quatspline.map_tables.MapTable`)."""
+    from quatspline.map_tables import RACK_COLUMN, read_map_table
+
+    return read_map_table(path, args.rack_column or RACK_COLUMN, **table_reader_options(args))
+
+
+def map_boundary(args) -> tuple[str, str]:
+    """``(travel, rack)`` end conditions of a map fit from ``--boundary``, ``--rack-boundary``."""
+    if args.solver != "newton":
+        raise CommandError("a map is fitted with --solver newton only")
+    rack = args.rack_boundary
+    if rack is None:
+        rack = args.boundary if args.boundary in RACK_BOUNDARIES else "not-a-knot"
+    return args.boundary, rack
+
+
+def fit_map(table, boundary):
+    """:class:`~quatspline.pose.PoseSurface` of a map; problems name the file."""
+    from quatspline.pose import PoseSurface
+
+    try:
+        return PoseSurface.from_table(table, boundary)
+    except (ConvergenceError, ValueError) as exc:
         msg = str(exc)
         raise CommandError(msg if msg.startswith(table.path) else f"{table.path}: {msg}") from None

@@ -11,10 +11,19 @@ every truth sample inside the table's travel range. Prints the max error and the
 interval; --json prints an object (estimated_max_error_rad, or max_error_rad
 with a truth; the wheel centre's in mm when both files have wc_x,wc_y,wc_z).
 
+A steered map (a rack_mm column, or --rack-column NAME) is checked in both
+variables: refitted on about every second and every fourth grid line of each
+axis, the three surfaces compared on a dense grid of every cell
+(quatspline.map_accuracy; within a factor 1.5 of the true error on the suite's
+four corners, tests/tables/test_map_cli.py). Each axis needs at least 13
+lines. --truth is then a dense map (e.g. configs/tables/bmw_e90_map_truth.csv),
+measured at every node inside the map's rectangle.
+
 Exit status 0, or 1 with --tolerance when the error exceeds it.
 
-Example:
+Examples:
   quatspline check results/datapoints/sedan/constant-angle_n33.csv --boundary paper
+  quatspline check configs/tables/bmw_e90_map.csv --truth configs/tables/bmw_e90_map_truth.csv
 """
 
 from __future__ import annotations
@@ -22,7 +31,16 @@ from __future__ import annotations
 import json
 
 from quatspline.cli import CommandError
-from quatspline.cli._table import add_fit_options, add_table_options, fit_pose, read_user_table
+from quatspline.cli._table import (
+    add_fit_options,
+    add_table_options,
+    fit_map,
+    fit_pose,
+    is_map,
+    map_boundary,
+    read_user_map,
+    read_user_table,
+)
 from quatspline.errors import ConvergenceError
 
 ORDER = 30
@@ -52,6 +70,8 @@ def run(args) -> int:
     from quatspline.accuracy import estimate_error, measure_error
     from quatspline.tables import read_table
 
+    if is_map(args.table, args):
+        return _report(args, *_check_map(args))
     table = read_user_table(args.table, args)
     if args.truth is not None:
         truth = read_table(args.truth, time_column=args.time_column)
@@ -66,12 +86,37 @@ def run(args) -> int:
             raise CommandError(
                 msg if msg.startswith(table.path) else f"{table.path}: {msg}"
             ) from None
+    return _report(args, report, f"{len(table)} points, boundary {args.boundary}")
+
+
+def _check_map(args):
+    from quatspline.map_accuracy import estimate_map_error, measure_map_error
+    from quatspline.map_tables import read_map_table
+
+    boundary = map_boundary(args)
+    table = read_user_map(args.table, args)
+    if args.truth is not None:
+        truth = read_map_table(args.truth, table.rack_column, time_column=args.time_column)
+        report = measure_map_error(fit_map(table, boundary), truth)
+    else:
+        try:
+            report = estimate_map_error(table, boundary)
+        except ConvergenceError as exc:
+            raise CommandError(f"{table.path}: a refit did not converge: {exc}") from None
+        except ValueError as exc:
+            msg = str(exc)
+            raise CommandError(
+                msg if msg.startswith(table.path) else f"{table.path}: {msg}"
+            ) from None
+    nt, nr = table.shape
+    return report, f"{nt} x {nr} map, boundary {'/'.join(boundary)}"
+
+
+def _report(args, report, what: str) -> int:
     if args.json:
         print(json.dumps({"table": str(args.table), **report.as_dict()}, indent=2))
     else:
-        print(
-            f"{args.table}: {len(table)} points, boundary {args.boundary}: {report.summary_line()}"
-        )
+        print(f"{args.table}: {what}: {report.summary_line()}")
     if args.tolerance is not None and report.max_error_rad > args.tolerance:
         return 1
     return 0

@@ -8,15 +8,30 @@ C2 cubic on the same knots. SPLINE.json is the orientation spline's file
 (QuaternionBSpline.load reads it) with the wheel-centre fit and the table's
 column layout in its metadata; `quatspline eval` evaluates it.
 
-Example:
+A steered map (a rack_mm column, or --rack-column NAME; rows in any order
+forming a full travel x rack grid) is fitted as a QuaternionSurface with the
+wheel centre as a C2 bicubic (PoseSurface); --boundary is then the travel end
+condition and --rack-boundary the rack's.
+
+Examples:
   quatspline fit results/datapoints/sedan/constant-angle_n33.csv -o sedan.json
+  quatspline fit configs/tables/bmw_e90_map.csv -o bmw_map.json
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from quatspline.cli._table import add_fit_options, add_table_options, fit_pose, read_user_table
+from quatspline.cli._table import (
+    add_fit_options,
+    add_table_options,
+    fit_map,
+    fit_pose,
+    is_map,
+    map_boundary,
+    read_user_map,
+    read_user_table,
+)  # fmt: skip
 
 ORDER = 10
 
@@ -36,6 +51,8 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     """Read, fit, save; one line on stdout says what was written."""
+    if is_map(args.table, args):
+        return _run_map(args)
     table = read_user_table(args.table, args)
     pose = fit_pose(table, args.boundary, args.solver)
     meta = {
@@ -53,6 +70,37 @@ def run(args) -> int:
     print(
         f"{out}: {len(table)} points, travel [{s.times[0]:g}, {s.times[-1]:g}] mm, boundary "
         f"{s.boundary}, solver {s.solver} ({s.iterations} iterations, residual "
+        f"{s.residual:.2g} rad){extra}"
+    )
+    return 0
+
+
+def _output(args) -> Path:
+    out = Path(args.output)
+    if out.parent != Path("."):
+        out.parent.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def _run_map(args) -> int:
+    boundary = map_boundary(args)
+    table = read_user_map(args.table, args)
+    pose = fit_map(table, boundary)
+    nt, nr = table.shape
+    meta = {
+        "table": str(args.table),
+        "time_column": table.time_column,
+        "rack_column": table.rack_column,
+        "rows": nt * nr,
+        "wheel_centre": pose.has_position,
+    }
+    out = _output(args)
+    pose.save(out, metadata=meta)
+    s = pose.orientation
+    extra = ", wheel centre (bicubic)" if pose.has_position else ""
+    print(
+        f"{out}: {nt} x {nr} map, travel [{s.travel[0]:g}, {s.travel[-1]:g}] mm, rack "
+        f"[{s.rack[0]:g}, {s.rack[-1]:g}] mm, boundary {'/'.join(s.boundary)} (residual "
         f"{s.residual:.2g} rad){extra}"
     )
     return 0

@@ -8,6 +8,13 @@ wheel centre ``wc_x, wc_y, wc_z`` in mm -- a layout different from the suite's
 quaternion tables. ``configs/tables/sedan_rig_truth.csv``: 500 exact samples,
 uniform on the same range, ``travel_mm, qx, qy, qz, qw, wc_x, wc_y, wc_z``.
 
+``configs/tables/bmw_e90_map.csv``: a steered map, the BMW E90 front strut's
+exact model (``configs/suspension/bmw_e90_front.yaml``) on a uniform 25 x 13
+grid of travel x rack (+-80 mm x +-60 mm), quaternions scalar-last and the
+wheel centre, the rows in rack-major order (a map's rows may come in any
+order); ``bmw_e90_map_truth.csv``: the same on the 49 x 25 grid through every
+node and every cell's midlines.
+
 Regenerate (byte-identical, tests/tables/test_example_table.py)::
 
     python -m quatspline.study.studies.example_table configs/tables
@@ -22,11 +29,14 @@ import numpy as np
 
 from quatspline.tables import MATRIX_COLUMNS, write_rows
 
-__all__ = ["EXAMPLE", "example_travel", "write_example"]
+__all__ = ["EXAMPLE", "EXAMPLE_MAP", "example_travel", "write_example", "write_example_map"]
 
 EXAMPLE = {"table": "sedan_rig.csv", "truth": "sedan_rig_truth.csv"}
 GEOMETRY = Path(__file__).resolve().parents[4] / "configs" / "suspension" / "sedan.yaml"
 N, TRUTH_SAMPLES, RANGE = 40, 500, (-80.0, 80.0)
+EXAMPLE_MAP = {"table": "bmw_e90_map.csv", "truth": "bmw_e90_map_truth.csv"}
+MAP_GEOMETRY = GEOMETRY.with_name("bmw_e90_front.yaml")
+MAP_GRID, MAP_RACK_RANGE = (25, 13), (-60.0, 60.0)
 
 
 def example_travel(n: int = N, travel_range=RANGE) -> np.ndarray:
@@ -76,6 +86,38 @@ def write_example(out_dir, geometry_yaml=GEOMETRY) -> list[Path]:
     return [table, truth]
 
 
+def write_example_map(out_dir, geometry_yaml=MAP_GEOMETRY) -> list[Path]:
+    """Write the example steered map and its truth to ``out_dir``; returns the two paths."""
+    from quatspline.rotations.quaternion import continuous_signs
+    from quatspline.suspension import load_model
+
+    model = load_model(geometry_yaml)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    how = "python -m quatspline.study.studies.example_table configs/tables"
+    header = ["travel_mm", "rack_mm", "qx", "qy", "qz", "qw", "wc_x", "wc_y", "wc_z"]
+    paths = []
+    for key, (nt, nr), what in (
+        ("table", MAP_GRID, "uniform grid, rows in rack-major order"),
+        ("truth", (2 * MAP_GRID[0] - 1, 2 * MAP_GRID[1] - 1), "truth: every node and midline"),
+    ):
+        t, r = np.linspace(*RANGE, nt), np.linspace(*MAP_RACK_RANGE, nr)
+        rr, tt = (a.ravel() for a in np.meshgrid(r, t, indexing="ij"))  # rack-major rows
+        state = model.state(tt, rr)
+        q = continuous_signs(state.rotation.as_quat())
+        path = out / EXAMPLE_MAP[key]
+        with open(path, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(
+                "# Example steered map: BMW E90 front strut (configs/suspension/bmw_e90_front"
+                f".yaml), exact model,\n# {nt} x {nr} travel x rack, {what}; quaternions "
+                f"scalar-last, wheel centre mm. Made by: {how}\n"
+            )
+            write_rows(fh, header, [tt, rr, *q.T, *state.wheel_center.T])
+        paths.append(path)
+    return paths
+
+
 if __name__ == "__main__":
-    for p in write_example(sys.argv[1] if len(sys.argv) > 1 else "configs/tables"):
+    target = sys.argv[1] if len(sys.argv) > 1 else "configs/tables"
+    for p in write_example(target) + write_example_map(target):
         print(p)
