@@ -47,6 +47,7 @@ include: "workflow/rules/studies.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/tables.smk"
+include: "workflow/rules/maps.smk"
 
 
 if not RUN:  # the README's copies come from the full grid only

@@ -69,6 +69,21 @@ design:
   figure_tol: 1.0e-7       # rad: the tables and errors of design_errors
   max_n: 6000              # largest table searched
   error_samples: 2000      # travels of results/design/{geometry}_errors.csv
+# Steered corners (2-D maps, travel x rack): quatspline.QuaternionSurface against the
+# interpolants simulators use today, on the exact steered truth of each geometry (the
+# tie-rod inner point moved along `rack_axis`). Every geometry must reach the whole
+# rectangle (checked before any job). results/maps/, figures map_*, bump_steer_*.
+maps:
+  # geometries: a list of `geometries` (default: all of them)
+  travel_range: [-80.0, 80.0]        # mm
+  rack_range: [-60.0, 60.0]          # mm
+  truth_grid: [201, 121]             # exact samples, travel x rack
+  # The 65 x 33 grid as well: configs/runs/maps-full.yaml (another ~20 s on 2 cores).
+  grids: [[17, 9], [33, 17]]
+  placements: {travel: uniform, rack: uniform}
+  boundaries: [[not-a-knot, not-a-knot], [natural, natural], [paper, paper]]
+  peers: [bilinear-slerp, bicubic-quat, bicubic-rotvec, nested-rotationspline]
+  tolerances: [1.0e-5, 1.0e-6]       # rad, map design
 # Users' own look-up tables: a name, a CSV in any layout `quatspline fit` reads (`options`:
 # time_column, orientation, columns, scalar_first, euler, degrees) and an optional dense
 # truth CSV (travel, qx..qw or r11..r33, optional wc_x..wc_z). They run through the variants

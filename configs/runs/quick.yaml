@@ -14,3 +14,12 @@ design:       # two tolerances, three strategies (the full grid designs five of 
   figure_tol: 1.0e-7
   max_n: 1000
   error_samples: 500
+maps:         # one small grid on a coarse truth (the full grid: configs/config.yaml)
+  travel_range: [-80.0, 80.0]
+  rack_range: [-60.0, 60.0]
+  truth_grid: [41, 25]
+  grids: [[9, 5]]
+  placements: {travel: uniform, rack: uniform}
+  boundaries: [[not-a-knot, not-a-knot], [paper, paper]]
+  peers: [bilinear-slerp, bicubic-quat, bicubic-rotvec, nested-rotationspline]
+  tolerances: [1.0e-4]

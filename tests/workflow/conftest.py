@@ -45,6 +45,17 @@ SMALL = dict(
         "max_n": 2000,
         "error_samples": 200,
     },
+    maps={
+        "geometries": ["hmmwv_front"],
+        "travel_range": [-80.0, 80.0],
+        "rack_range": [-60.0, 60.0],
+        "truth_grid": [41, 25],
+        "grids": [[9, 5]],
+        "placements": {"travel": "uniform", "rack": "uniform"},
+        "boundaries": [["not-a-knot", "not-a-knot"], ["paper", "paper"]],
+        "peers": ["bilinear-slerp", "bicubic-quat", "bicubic-rotvec", "nested-rotationspline"],
+        "tolerances": [1e-4],
+    },
 )
 
 

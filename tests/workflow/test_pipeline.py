@@ -115,6 +115,15 @@ def test_second_run_does_nothing(small_run):
             "config key 'design': the paper's method",
         ),
         ({"design": {**SMALL["design"], "tolerances": [0.0]}}, "design"),
+        (
+            {"maps": {**SMALL["maps"], "rack_range": [-60.0, 400.0]}},
+            "config key 'maps.rack_range': geometry 'hmmwv_front' cannot reach travel",
+        ),
+        (
+            {"maps": {**SMALL["maps"], "grids": [[9, 3]]}},
+            "config key 'maps.grids': [9, 3] has 3 rack points; the rack boundary 'not-a-knot'",
+        ),
+        ({"maps": {**SMALL["maps"], "peers": ["spline-of-the-week"]}}, "config key 'maps.peers"),
     ],
 )
 def test_invalid_config_stops_before_any_job(tmp_path, override, match):
@@ -280,3 +289,21 @@ def test_every_job_of_the_small_run_has_its_cost(small_run):
     assert (costs.max_rss_mb < 1000).all()  # the Slurm profile asks for 1000 MB per job
     landing = (small_run / "results" / "report" / "landing.rst").read_text()
     assert f"Cost of the run before the report: {len(costs)} jobs" in landing
+
+
+def test_small_run_writes_the_maps_study(small_run):
+    from quatspline.study.studies.maps import SUMMARY_COLUMNS
+
+    s = pd.read_csv(small_run / "results/maps/summary.csv")
+    assert list(s.columns) == SUMMARY_COLUMNS
+    methods = set(zip(s.method, s.boundary, strict=True))
+    assert ("quaternion-surface", "not-a-knot/not-a-knot") in methods
+    assert {m for m, b in methods if b == "-"} == set(SMALL["maps"]["peers"])
+    assert set(s.grid) == {"9x5"} and set(s.geometry) == {"hmmwv_front"}
+    # the not-a-knot surface beats bilinear slerp on the same grid
+    best = s.set_index(["method", "boundary"]).max_err_rad
+    assert best["quaternion-surface", "not-a-knot/not-a-knot"] < best["bilinear-slerp", "-"]
+    check = pd.read_csv(small_run / "results/maps/hmmwv_front/truth_check.csv")
+    assert check.status.iloc[0] in ("passed", "skipped")
+    errors = pd.read_csv(small_run / "results/maps/hmmwv_front/9x5/errors.csv")
+    assert len(errors) == 41 * 25 and errors.iloc[:, 2:].to_numpy().max() == s.max_err_rad.max()

@@ -26,8 +26,16 @@ FIGURE_FILES = ["png", "pdf", "csv"]
 CASE_TABLES = ["summary", "errors", "controls", "diagnostics", "curve"]
 
 
+# The maps study (workflow/rules/maps.smk), when the config has a `maps:` block.
+MAPS = config.get("maps") or {}
+MAP_GEOMETRIES = list(MAPS.get("geometries", []))
+MAP_GRIDS = [f"{int(a)}x{int(b)}" for a, b in MAPS.get("grids", [])]
+MAP_TABLES = ["summary", "errors", "nodes", "diagnostics", "toe"]
+
+
 wildcard_constraints:
     geometry="|".join(GEOMETRIES),
+    grid=r"\d+x\d+",
     n=r"\d+",
     sampling="constant-angle|uniform",
 
@@ -98,6 +106,7 @@ def all_outputs():
     out += [f"{RESULTS}/truth_check.csv"]
     out += DESIGN_OUTPUTS
     out += table_outputs()
+    out += MAP_OUTPUTS
     return out + [f"{RESULTS}/benchmarks/rules.csv"]
 
 
@@ -107,6 +116,13 @@ STUDY_OUTPUTS = [
     f"{RESULTS}/robustness.csv",
     f"{RESULTS}/solver_study.csv",
 ] + [f"{RESULTS}/figures/{f}.{e}" for f in ("convergence", "robustness") for e in FIGURE_FILES]
+
+MAP_OUTPUTS = (
+    [f"{RESULTS}/maps/{g}/{f}.csv" for g in MAP_GEOMETRIES for f in ("truth", "truth_check")]
+    + [f"{RESULTS}/maps/{g}/{grid}/{t}.csv" for g in MAP_GEOMETRIES for grid in MAP_GRIDS
+       for t in MAP_TABLES]
+    + [f"{RESULTS}/maps/summary.csv"]
+)
 
 # Look-up table design (workflow/rules/design.smk), when the config has a `design:` block.
 DESIGN_OUTPUTS = (

@@ -156,6 +156,81 @@ properties:
       max_n: {type: integer, minimum: 4}
       error_samples: {type: integer, minimum: 10}
     required: [tolerances, strategies, boundaries, skip, figure_tol, max_n, error_samples]
+  maps:
+    type: object
+    additionalProperties: false
+    description: >
+      the 2-D study of steered corners (travel x rack maps): quatspline.QuaternionSurface
+      against the interpolants simulators use, on the exact steered truth
+    properties:
+      geometries:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        description: geometries of the maps study, each one of `geometries` (default all)
+        items: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
+      travel_range:
+        type: array
+        minItems: 2
+        maxItems: 2
+        description: "[min, max] wheel travel of the maps, mm"
+        items: {type: number}
+      rack_range:
+        type: array
+        minItems: 2
+        maxItems: 2
+        description: "[min, max] rack travel of the maps, mm (every geometry must reach it)"
+        items: {type: number}
+      truth_grid:
+        type: array
+        minItems: 2
+        maxItems: 2
+        description: "[travel, rack] samples of the exact truth (uniform, ends included)"
+        items: {type: integer, minimum: 5}
+      grids:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        description: "[travel points, rack points] of each map fitted"
+        items:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: integer, minimum: 2}
+      placements:
+        type: object
+        additionalProperties: false
+        description: >
+          grid placement per axis: uniform, or (travel only) constant-angle, computed on the
+          line rack = 0 so that the points form a tensor grid
+        properties:
+          travel: {enum: [uniform, constant-angle]}
+          rack: {enum: [uniform]}
+        required: [travel, rack]
+      boundaries:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        description: "[travel, rack] end-condition pairs of the surface"
+        items:
+          type: array
+          minItems: 2
+          maxItems: 2
+          prefixItems:
+            - {enum: [paper, natural, clamped, not-a-knot]}
+            - {enum: [paper, natural, not-a-knot]}
+      peers:
+        type: array
+        uniqueItems: true
+        description: the peer interpolants compared on the same grids
+        items: {enum: [bilinear-slerp, bicubic-quat, bicubic-rotvec, nested-rotationspline]}
+      tolerances:
+        type: array
+        uniqueItems: true
+        description: tolerances (rad) of the map design (quatspline.design.design_map)
+        items: {type: number, exclusiveMinimum: 0}
+    required: [travel_range, rack_range, truth_grid, grids, placements, boundaries, peers,
+               tolerances]
   claims: {type: string}
   truth_check:
     type: object

@@ -53,7 +53,9 @@ def check_truth(
     geometry : Geometry
         The corner the truth was computed for.
     truth : DataFrame
-        Columns ``travel_mm, qx, qy, qz, qw, wc_x, wc_y, wc_z`` (mm, scalar-last).
+        Columns ``travel_mm, qx, qy, qz, qw, wc_x, wc_y, wc_z`` (mm, scalar-last),
+        and ``rack_mm`` for a steered truth (``travels_checked`` then counts
+        the (travel, rack) nodes).
     angle_tol, wheel_center_tol : float
         Pass bounds in rad and mm.
 
@@ -86,7 +88,8 @@ def check_truth(
         )
         return pd.DataFrame([row], columns=list(TRUTH_CHECK_COLUMNS)), float("nan")
     start = time.perf_counter()
-    poses = engine.ExudynCorner(geometry).solve(travel)
+    rack = truth["rack_mm"].to_numpy(dtype=float) if "rack_mm" in truth else None
+    poses = engine.ExudynCorner(geometry).solve(travel, rack)
     seconds = time.perf_counter() - start
     exact = Rotation.from_quat(truth[["qx", "qy", "qz", "qw"]].to_numpy(dtype=float))
     angle = float(np.max(angle_between(exact, poses.rotation)))

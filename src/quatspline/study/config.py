@@ -27,7 +27,8 @@ __all__ = [
 
 # Folders of results/ that a `run` name (results/{run}/) must not shadow.
 RESERVED_RUN_NAMES = frozenset(
-    {"truth", "datapoints", "fits", "figures", "rerun", "benchmarks", "design", "tables", "report"}
+    {"truth", "datapoints", "fits", "figures", "rerun", "benchmarks", "design", "tables", "report",
+     "maps"}
 )
 
 
@@ -142,9 +143,11 @@ def apply_defaults(config: dict) -> None:
     ``paper_geometry`` defaults to the first of ``geometries`` and
     ``convergence.geometry`` to ``paper_geometry``, so ``--config
     geometries=[sedan]`` alone runs the study on one geometry;
-    ``compiled_solves`` to false.
+    ``compiled_solves`` to false; ``maps.geometries`` to ``geometries``.
     """
     config.setdefault("paper_geometry", config["geometries"][0])
+    if config.get("maps"):
+        config["maps"].setdefault("geometries", list(config["geometries"]))
     config["convergence"].setdefault("geometry", config["paper_geometry"])
     config.setdefault("compiled_solves", False)
 
@@ -289,6 +292,58 @@ def check_config(config: dict, base: str | Path = ".") -> None:
             f"n = {min(config['n_points'])}"
         )
     check_tables(config, base)
+    check_maps(config, base)
+
+
+def check_maps(config: dict, base: str | Path = ".") -> None:
+    """Raise ValueError naming the key if the ``maps`` block cannot run.
+
+    Checks: the ranges are ordered; every map geometry is one of
+    ``geometries`` and reaches the whole travel x rack rectangle
+    (:meth:`~quatspline.suspension.kinematics.SuspensionCorner.reachable`,
+    naming the geometry and the first point it cannot reach); every grid has
+    the points each end condition and peer needs on each axis.
+    """
+    from quatspline.suspension import load_model
+
+    maps = config.get("maps")
+    if not maps:
+        return
+    for key in ("travel_range", "rack_range"):
+        lo, hi = maps[key]
+        if not lo < hi:
+            raise ValueError(f"config key 'maps.{key}': need min < max, got [{lo}, {hi}]")
+    for name in maps["geometries"]:
+        if name not in config["geometries"]:
+            raise ValueError(
+                f"config key 'maps.geometries': {name!r} is not one of 'geometries' "
+                f"{config['geometries']}"
+            )
+        reach = load_model(Path(base) / geometry_path(config, name)).reachable(
+            maps["travel_range"], maps["rack_range"]
+        )
+        if not reach:
+            t, r = reach.where
+            raise ValueError(
+                f"config key 'maps.rack_range': geometry {name!r} cannot reach travel {t:g} mm, "
+                f"rack {r:g} mm of the rectangle {maps['travel_range']} x {maps['rack_range']} "
+                f"mm ({reach.reason})"
+            )
+    need = {"not-a-knot": 4}
+    bicubic = {"bicubic-quat", "bicubic-rotvec"} & set(maps["peers"])
+    for nt, nr in maps["grids"]:
+        for axis, n, k in (("travel", nt, 0), ("rack", nr, 1)):
+            for pair in maps["boundaries"]:
+                if n < need.get(pair[k], 2):
+                    raise ValueError(
+                        f"config key 'maps.grids': [{nt}, {nr}] has {n} {axis} points; the "
+                        f"{axis} boundary {pair[k]!r} needs at least {need[pair[k]]}"
+                    )
+            if bicubic and n < 4:
+                raise ValueError(
+                    f"config key 'maps.grids': [{nt}, {nr}] has {n} {axis} points; the peer "
+                    f"{sorted(bicubic)[0]!r} (a cubic spline) needs at least 4"
+                )
 
 
 def check_tables(config: dict, base: str | Path = ".") -> None:

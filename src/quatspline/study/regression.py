@@ -27,7 +27,7 @@ __all__ = [
 
 #: Wall-clock measurements: the only values allowed to differ between two runs.
 # Measured costs, not results: a fit's time, and each job's (benchmarks/rules.csv).
-TIMING_COLUMNS = frozenset({"fit_seconds", "wall_s", "cpu_s", "max_rss_mb"})
+TIMING_COLUMNS = frozenset({"fit_seconds", "us_per_query", "wall_s", "cpu_s", "max_rss_mb"})
 
 
 def csv_without_timings(path) -> str:

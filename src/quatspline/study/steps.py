@@ -32,6 +32,9 @@ __all__ = [
     "fit_case",
     "geometry_comparison",
     "geometry_figures",
+    "map_fit",
+    "map_reference",
+    "maps_summary",
     "readme",
     "record_config",
     "recording",
@@ -661,3 +664,51 @@ def rule_costs(bench_dir, out_csv, exclude=()):
     from quatspline.study.studies.rule_costs import rule_costs_table
 
     write_csv(rule_costs_table(bench_dir, exclude), out_csv)
+
+
+def map_reference(geometry_yaml, travel_range, rack_range, truth_grid, tol, truth_csv, check_csv):
+    """``results/maps/{geometry}/truth.csv`` and its Exudyn cross-check ``truth_check.csv``.
+
+    A disagreement beyond ``tol`` (``angle_tol_rad``, ``wheel_center_tol_mm``)
+    raises :class:`~quatspline.engines.truth_check.TruthCheckError` (the job
+    log has its message).
+    """
+    import sys
+
+    from quatspline.study.studies.maps import map_truth, map_truth_check
+    from quatspline.suspension import load_model
+
+    model = load_model(geometry_yaml)
+    truth = map_truth(model, travel_range, rack_range, truth_grid)
+    write_csv(truth, truth_csv)
+    row = map_truth_check(model.geometry, truth, tol or {})
+    r = row.iloc[0]
+    print(f"map truth check {model.geometry.name}: {r.status}, {r.travels_checked} nodes, max "
+          f"angle {r.max_angle_diff_rad:.3g} rad, max wheel centre "
+          f"{r.max_wheel_center_diff_mm:.3g} mm", file=sys.stderr)  # fmt: skip
+    write_csv(row, check_csv)
+
+
+def map_fit(geometry_yaml, geometry, truth_csv, grid, maps, outputs):
+    """One (geometry, grid) of the maps study: ``summary, errors, nodes, diagnostics, toe``.
+
+    ``maps`` is the config's ``maps`` block; ``outputs`` maps the four names to paths.
+    """
+    from quatspline.study.studies.maps import map_fits
+    from quatspline.suspension import load_model
+
+    tables = map_fits(
+        load_model(geometry_yaml), geometry, pd.read_csv(truth_csv), grid, maps["placements"],
+        maps["boundaries"], maps["peers"], maps["travel_range"], maps["rack_range"],
+    )  # fmt: skip
+    names = ("summary", "errors", "nodes", "diagnostics", "toe")
+    for name, table in zip(names, tables, strict=True):
+        write_csv(table, outputs[name])
+
+
+def maps_summary(summaries, out_csv):
+    """``results/maps/summary.csv``: the per-(geometry, grid) summaries in a fixed order."""
+    from quatspline.study.studies.maps import SUMMARY_COLUMNS
+
+    df = pd.concat([pd.read_csv(p) for p in summaries], ignore_index=True)
+    write_csv(df.reindex(columns=SUMMARY_COLUMNS), out_csv)

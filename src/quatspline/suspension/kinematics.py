@@ -352,6 +352,16 @@ class SuspensionCorner:
         camber, toe = self._alignment(c.matrix)
         return t.shape, camber.astype(float), toe.astype(float)
 
+    def alignment_deg(self, rotation) -> tuple[np.ndarray, np.ndarray]:
+        """Camber and toe (degrees) of the upright at given rotations (e.g. interpolated ones).
+
+        The formulas of :meth:`camber_deg` and :meth:`toe_deg` applied to
+        ``rotation`` (a scipy Rotation from the design pose) instead of the
+        exact pose; arrays of the rotation's length.
+        """
+        camber, toe = self._alignment(np.atleast_3d(rotation.as_matrix().reshape(-1, 3, 3)))
+        return camber.astype(float), toe.astype(float)
+
     def camber_deg(self, travel, rack=0.0) -> np.ndarray:
         """Camber angle in degrees (SAE sign; left wheel).
 
