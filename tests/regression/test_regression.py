@@ -233,3 +233,16 @@ def test_a_design_may_step_only_at_its_threshold():
                                           "tol_rad=1e-07] n 21 != baseline 20"]  # fmt: skip
     moved = base.assign(max_err_rad=[9.87e-9, 5.5e-8])
     assert len(compare_designs(moved, base)) == 1
+
+
+def test_comparison_reports_a_perturbed_map_summary():
+    base = pd.read_csv(BASELINE / "maps/summary.csv")
+    spec = TABLES["maps/summary.csv"]
+    args = (spec["keys"], spec["exact"], spec["skip"], spec.get("floor"))
+    slower = base.assign(us_per_query=base.us_per_query * 3)  # a timing: never compared
+    assert not compare_tables(slower, base, *args)
+    bad = base.copy()
+    i = int(np.flatnonzero(bad.method == "bilinear-slerp")[0])
+    bad.loc[i, "toe_max_err_deg"] *= 1.0001
+    diffs = compare_tables(bad, base, *args, name="maps/summary.csv")
+    assert len(diffs) == 1 and "method=bilinear-slerp" in diffs[0] and "toe_max_err_deg" in diffs[0]

@@ -31,6 +31,7 @@ MAPS = config.get("maps") or {}
 MAP_GEOMETRIES = list(MAPS.get("geometries", []))
 MAP_GRIDS = [f"{int(a)}x{int(b)}" for a, b in MAPS.get("grids", [])]
 MAP_TABLES = ["summary", "errors", "nodes", "diagnostics", "toe"]
+MAP_FIGURE_GRID = MAP_GRIDS[len(MAP_GRIDS) // 2] if MAP_GRIDS else None  # the middle grid
 
 
 wildcard_constraints:
@@ -122,6 +123,9 @@ MAP_OUTPUTS = (
     + [f"{RESULTS}/maps/{g}/{grid}/{t}.csv" for g in MAP_GEOMETRIES for grid in MAP_GRIDS
        for t in MAP_TABLES]
     + [f"{RESULTS}/maps/summary.csv"]
+    + [f"{RESULTS}/figures/{f}.{e}" for f in ["map_convergence"]
+       + [f"{k}_{g}" for g in MAP_GEOMETRIES for k in ("map_error", "bump_steer")]
+       for e in FIGURE_FILES]
 )
 
 # Look-up table design (workflow/rules/design.smk), when the config has a `design:` block.

@@ -52,13 +52,46 @@ rule maps_summary:
                    for grid in MAP_GRIDS],
         code=step_code("maps_summary"),
     output:
-        f"{RESULTS}/maps/summary.csv",
+        summary=f"{RESULTS}/maps/summary.csv",
+        convergence=study_report(f"{RESULTS}/figures/map_convergence.png",
+                                 "Steered corners (2-D maps)", "max error vs grid nodes",
+                                 "../report/map_convergence.rst"),
+        convergence_extra=[f"{RESULTS}/figures/map_convergence.{e}" for e in ("pdf", "csv")],
     benchmark:
         bench("maps_summary")
     log:
         f"{LOGS}/maps/summary.log",
     script:
         "../scripts/maps_summary.py"
+
+
+rule map_figures:
+    # The middle grid of the study: the heat maps of every method's error and the bump steer.
+    input:
+        errors=f"{RESULTS}/maps/{{geometry}}/{MAP_FIGURE_GRID}/errors.csv",
+        nodes=f"{RESULTS}/maps/{{geometry}}/{MAP_FIGURE_GRID}/nodes.csv",
+        toe=f"{RESULTS}/maps/{{geometry}}/{MAP_FIGURE_GRID}/toe.csv",
+        code=step_code("map_figures"),
+    output:
+        error=report(f"{RESULTS}/figures/map_error_{{geometry}}.png",
+                     category="Studies", subcategory="Steered corners (2-D maps)",
+                     caption="../report/map_error.rst",
+                     labels={"figure": "angle error over travel x rack: {geometry}"}),
+        error_extra=[f"{RESULTS}/figures/map_error_{{geometry}}.{e}" for e in ("pdf", "csv")],
+        bump=report(f"{RESULTS}/figures/bump_steer_{{geometry}}.png",
+                    category="Studies", subcategory="Steered corners (2-D maps)",
+                    caption="../report/bump_steer.rst",
+                    labels={"figure": "bump steer: {geometry}"}),
+        bump_extra=[f"{RESULTS}/figures/bump_steer_{{geometry}}.{e}" for e in ("pdf", "csv")],
+    params:
+        label=lambda w: geometry_label(config, w.geometry),
+        grid=MAP_FIGURE_GRID,
+    benchmark:
+        bench("map_figures", "geometry")
+    log:
+        f"{LOGS}/maps/{{geometry}}/figures.log",
+    script:
+        "../scripts/map_figures.py"
 
 
 localrules:

@@ -41,6 +41,7 @@ rule report:
         truth_check=f"{RESULTS}/truth_check.csv",
         design=[f"{RESULTS}/design/{g}.csv" for g in GEOMETRIES] if config.get("design") else [],
         tables=[f"{RESULTS}/tables.csv"] if TABLES else [],
+        maps=[f"{RESULTS}/maps/summary.csv"] if MAP_GEOMETRIES else [],
         code=step_code("report"),
     output:
         report=report(f"{RESULTS}/report.md", category="Tables", caption="../report/report.rst",

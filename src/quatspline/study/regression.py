@@ -73,6 +73,13 @@ TABLES = {
         "floor": {"residual_rad": 1e-12},
         "rtols": {"contraction": 1e-3, "iterations": 0.25},
     },
+    # Steered maps: every interpolation error lies far above round-off (>= 1e-8 rad);
+    # the query timings are not results.
+    "maps/summary.csv": {
+        "keys": ["geometry", "grid", "method", "boundary"],
+        "exact": [],
+        "skip": ["us_per_query"],
+    },
     # Truth vs Exudyn: round-off-level differences match while both are within the targets.
     "truth_check.csv": {
         "keys": ["geometry"],

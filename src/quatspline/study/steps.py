@@ -32,6 +32,7 @@ __all__ = [
     "fit_case",
     "geometry_comparison",
     "geometry_figures",
+    "map_figures",
     "map_fit",
     "map_reference",
     "maps_summary",
@@ -369,6 +370,7 @@ def report(
     overrides=None,
     truth_check_csv=None,
     design_csvs=(),
+    maps_csv=None,
 ):
     """Claims verdicts (``out_claims_csv``) and ``results/report.md``.
 
@@ -377,7 +379,8 @@ def report(
     title to ``(intro, csv path)`` for tables of the further studies;
     ``truth_check_csv`` (``results/truth_check.csv``) adds the "truth vs
     engine" section.
-    ``design_csvs`` are the design study's ``results/design/{geometry}.csv``.
+    ``design_csvs`` are the design study's ``results/design/{geometry}.csv``;
+    ``maps_csv`` (``results/maps/summary.csv``) adds the steered corners' section.
     """
     import yaml
 
@@ -441,6 +444,13 @@ def report(
         extra["Look-up table design for a tolerance"] = design_section(
             results, float(config["design"]["figure_tol"])
         )
+    if maps_csv is not None:
+        from quatspline.study.report.maps import maps_section
+
+        maps = pd.read_csv(maps_csv)
+        geometry = (config["paper_geometry"] if config["paper_geometry"] in set(maps.geometry)
+                    else maps.geometry.iloc[0])  # fmt: skip
+        extra["Steered corners (2-D maps)"] = maps_section(maps, geometry)
     with open(environment_json, encoding="utf-8") as fh:
         env = json.load(fh)
     write_report(out_md, verdicts, summary, config, env, extra, overrides)
@@ -675,7 +685,7 @@ def map_reference(geometry_yaml, travel_range, rack_range, truth_grid, tol, trut
     """
     import sys
 
-    from quatspline.study.studies.maps import map_truth, map_truth_check
+    from quatspline.study.studies.map_truth import map_truth, map_truth_check
     from quatspline.suspension import load_model
 
     model = load_model(geometry_yaml)
@@ -706,9 +716,23 @@ def map_fit(geometry_yaml, geometry, truth_csv, grid, maps, outputs):
         write_csv(table, outputs[name])
 
 
-def maps_summary(summaries, out_csv):
-    """``results/maps/summary.csv``: the per-(geometry, grid) summaries in a fixed order."""
+def maps_summary(summaries, out_csv, convergence_stem):
+    """``results/maps/summary.csv`` and the figure ``map_convergence``.
+
+    The per-(geometry, grid) summaries are concatenated in a fixed order.
+    """
+    from quatspline.study.figures.maps import figure_map_convergence
     from quatspline.study.studies.maps import SUMMARY_COLUMNS
 
     df = pd.concat([pd.read_csv(p) for p in summaries], ignore_index=True)
     write_csv(df.reindex(columns=SUMMARY_COLUMNS), out_csv)
+    figure_map_convergence(df, convergence_stem)
+
+
+def map_figures(errors_csv, nodes_csv, toe_csv, label, grid, error_stem, bump_stem):
+    """The figures ``map_error_{geometry}`` and ``bump_steer_{geometry}`` of one grid."""
+    from quatspline.study.figures.maps import figure_bump_steer, figure_map_error
+
+    figure_map_error(errors_csv, nodes_csv, error_stem,
+                     f"{label}, grid {grid}: angle error of the interpolants")
+    figure_bump_steer(toe_csv, bump_stem, f"{label}, grid {grid}: bump steer")  # fmt: skip

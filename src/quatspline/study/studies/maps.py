@@ -1,9 +1,8 @@
 """The 2-D study: steered kinematic maps (travel x rack) against the interpolants simulators use.
 
-Per geometry, :func:`map_truth` samples the exact steered truth on a uniform
-``truth_grid`` over the rectangle (orientation, wheel centre, toe and camber)
-and :func:`map_truth_check` cross-checks a sub-grid of it against Exudyn. Per
-(geometry, grid), :func:`map_fits` builds the grid (its placement per axis:
+Per geometry, :mod:`~quatspline.study.studies.map_truth` samples the exact
+steered truth and cross-checks it against Exudyn. Per (geometry, grid),
+:func:`map_fits` builds the grid (its placement per axis:
 uniform, or constant-angle in travel computed on the line rack = 0 so the
 points form a tensor grid), fits :class:`~quatspline.pose.PoseSurface` with
 every end-condition pair and each peer of :mod:`~quatspline.study.studies.map_peers`,
@@ -43,8 +42,6 @@ __all__ = [
     "grid_label",
     "map_fits",
     "map_grid",
-    "map_truth",
-    "map_truth_check",
     "method_label",
 ]
 
@@ -58,7 +55,6 @@ INTERIOR_LINES = 3  # grid lines left out at each end of each axis for the inter
 TIMING_QUERIES = 10_000
 SLOW_CALL_S = 0.005  # a method taking longer for 20 queries is timed on 20
 TOE_RACKS = (0.0, 0.25, 0.5, 0.75, 1.0)  # fractions of the rack range of the bump-steer lines
-TRUTH_CHECK_STRIDE = 10  # every 10th truth line of each axis goes to the Exudyn check
 
 
 def grid_label(nt: int, nr: int) -> str:
@@ -69,45 +65,6 @@ def grid_label(nt: int, nr: int) -> str:
 def method_label(method: str, boundary: str) -> str:
     """The column of a method in ``errors.csv``: ``"quaternion-surface not-a-knot/not-a-knot"``."""
     return method if boundary == "-" else f"{method} {boundary}"
-
-
-def map_truth(model, travel_range, rack_range, truth_grid) -> pd.DataFrame:
-    """The exact truth on a uniform grid, travel-major rows.
-
-    Columns ``travel_mm, rack_mm, qx, qy, qz, qw, wc_x, wc_y, wc_z, toe_deg,
-    camber_deg``; the quaternions' signs continuous along the rows.
-    """
-    from quatspline.rotations.quaternion import continuous_signs
-
-    t = np.linspace(*map(float, travel_range), int(truth_grid[0]))
-    r = np.linspace(*map(float, rack_range), int(truth_grid[1]))
-    tt, rr = (a.ravel() for a in np.meshgrid(t, r, indexing="ij"))
-    st = model.state(tt, rr)
-    q = continuous_signs(st.rotation.as_quat())
-    camber, toe = model.alignment_deg(st.rotation)
-    cols = {"travel_mm": tt, "rack_mm": rr}
-    cols.update(zip(("qx", "qy", "qz", "qw"), q.T, strict=True))
-    cols.update(zip(("wc_x", "wc_y", "wc_z"), st.wheel_center.T, strict=True))
-    cols.update(toe_deg=toe, camber_deg=camber)
-    return pd.DataFrame(cols)
-
-
-def map_truth_check(geometry, truth: pd.DataFrame, tol: dict) -> pd.DataFrame:
-    """Exudyn against every 10th truth line of each axis (corners included), one row.
-
-    The row of :func:`quatspline.engines.truth_check.check_truth` (``skipped``
-    without exudyn); a failure raises its :class:`TruthCheckError`.
-    """
-    from quatspline.engines.truth_check import check_truth, raise_on_failure
-
-    t, r = np.unique(truth.travel_mm), np.unique(truth.rack_mm)
-    it = np.unique(np.r_[np.arange(0, t.size, TRUTH_CHECK_STRIDE), t.size - 1])
-    ir = np.unique(np.r_[np.arange(0, r.size, TRUTH_CHECK_STRIDE), r.size - 1])
-    rows = (it[:, None] * r.size + ir[None, :]).ravel()
-    row, _ = check_truth(geometry, truth.iloc[rows], float(tol.get("angle_tol_rad", 1e-12)),
-                         float(tol.get("wheel_center_tol_mm", 1e-9)))  # fmt: skip
-    raise_on_failure(row)
-    return row
 
 
 def map_grid(model, nt, nr, placements, travel_range, rack_range):
