@@ -123,9 +123,10 @@ MAP_OUTPUTS = (
     + [f"{RESULTS}/maps/{g}/{grid}/{t}.csv" for g in MAP_GEOMETRIES for grid in MAP_GRIDS
        for t in MAP_TABLES]
     + [f"{RESULTS}/maps/summary.csv"]
-    + [f"{RESULTS}/figures/{f}.{e}" for f in ["map_convergence"]
-       + [f"{k}_{g}" for g in MAP_GEOMETRIES for k in ("map_error", "bump_steer")]
-       for e in FIGURE_FILES]
+    + [f"{RESULTS}/figures/map_convergence.{e}" for e in FIGURE_FILES]
+    # Per geometry in figures/maps/: their data (every truth sample) are not baselines.
+    + [f"{RESULTS}/figures/maps/{k}_{g}.{e}" for g in MAP_GEOMETRIES
+       for k in ("map_error", "bump_steer") for e in FIGURE_FILES]
 )
 
 # Look-up table design (workflow/rules/design.smk), when the config has a `design:` block.
@@ -161,7 +162,7 @@ REPORT_TABLES = {
 # The landing page's headline figures (RESULTS/figures/), captions from workflow/report/.
 HEADLINE_FIGURES = ["fig3_error", "fig4_error_zoom", "peers", "geometries"] + (
     ["design_points_vs_tolerance"] if config.get("design") else []
-)
+) + (["map_convergence"] if MAP_GEOMETRIES else [])
 
 
 def geometry_category(wildcards):

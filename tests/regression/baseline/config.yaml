@@ -55,6 +55,44 @@ config:
   interior:
     first: 3
     last_from_end: 4
+  maps:
+    boundaries:
+    - - not-a-knot
+      - not-a-knot
+    - - natural
+      - natural
+    - - paper
+      - paper
+    geometries:
+    - hmmwv_front
+    - sedan
+    - generic
+    - bmw_e90_front
+    grids:
+    - - 17
+      - 9
+    - - 33
+      - 17
+    peers:
+    - bilinear-slerp
+    - bicubic-quat
+    - bicubic-rotvec
+    - nested-rotationspline
+    placements:
+      rack: uniform
+      travel: uniform
+    rack_range:
+    - -60.0
+    - 60.0
+    tolerances:
+    - 1.0e-05
+    - 1.0e-06
+    travel_range:
+    - -80.0
+    - 80.0
+    truth_grid:
+    - 201
+    - 121
   max_iter:
     fixed-point: 2000
     newton: 50

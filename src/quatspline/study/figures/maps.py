@@ -82,7 +82,8 @@ def figure_map_error(errors_csv, nodes_csv, stem, title: str):
 
     Notes
     -----
-    Each panel shows ``log10`` of the error (``pcolormesh`` on the truth grid,
+    Each panel shows ``log10`` of the error (an image of the uniform truth grid,
+    ``pcolormesh`` for another,
     errors below :data:`ERROR_FLOOR_RAD` drawn at it), all with one colour
     scale: from the floor of the 1st percentile of all errors to the ceiling of
     their max (lower values saturate). The data CSV is the errors table, sorted
@@ -114,16 +115,7 @@ def figure_map_error(errors_csv, nodes_csv, stem, title: str):
         )
         flat = axes.ravel()
         for ax, m in zip(flat, methods, strict=False):
-            mesh = ax.pcolormesh(
-                t,
-                r,
-                logs[m].reshape(t.size, r.size).T,
-                shading="nearest",
-                cmap="viridis",
-                vmin=vmin,
-                vmax=vmax,
-                rasterized=True,
-            )
+            mesh = _heat_map(ax, t, r, logs[m].reshape(t.size, r.size).T, vmin, vmax)
             ax.plot(
                 nodes.travel_mm,
                 nodes.rack_mm,
@@ -148,6 +140,22 @@ def figure_map_error(errors_csv, nodes_csv, stem, title: str):
         cbar.set_label("log10 angle error (rad)")
         fig.suptitle(f"{title} (dots: grid nodes)")
         return save_figure(fig, stem, errors)
+
+
+def _heat_map(ax, t, r, values, vmin, vmax):
+    """``values`` (nr, nt) on the grid ``t x r``, each sample a cell around its point.
+
+    A uniform grid (the study's truth) is drawn as an image, much cheaper to
+    lay out and render than a mesh of quads; another grid as ``pcolormesh``.
+    """
+    kw = {"cmap": "viridis", "vmin": vmin, "vmax": vmax}
+    uniform = all(x.size > 1 and np.allclose(np.diff(x), (x[-1] - x[0]) / (x.size - 1),
+                                             rtol=1e-9, atol=0.0) for x in (t, r))  # fmt: skip
+    if not uniform:
+        return ax.pcolormesh(t, r, values, shading="nearest", rasterized=True, **kw)
+    ht, hr = 0.5 * (t[1] - t[0]), 0.5 * (r[1] - r[0])
+    return ax.imshow(values, origin="lower", aspect="auto", interpolation="nearest",
+                     extent=(t[0] - ht, t[-1] + ht, r[0] - hr, r[-1] + hr), **kw)  # fmt: skip
 
 
 def _order(nodes, max_err):

@@ -102,6 +102,7 @@ def _us_per_query(f, t, r, seed=0):
     tq = rng.uniform(t[0], t[-1], TIMING_QUERIES)
     rq = rng.uniform(r[0], r[-1], TIMING_QUERIES)
     n = TIMING_QUERIES
+    f(tq[:20], rq[:20])  # first call: lazy tables built outside the timing
     start = time.perf_counter()
     f(tq[:20], rq[:20])
     if time.perf_counter() - start > SLOW_CALL_S:  # e.g. a refit per query: 20 pairs
