@@ -127,6 +127,7 @@ MAP_OUTPUTS = (
     # Per geometry in figures/maps/: their data (every truth sample) are not baselines.
     + [f"{RESULTS}/figures/maps/{k}_{g}.{e}" for g in MAP_GEOMETRIES
        for k in ("map_error", "bump_steer") for e in FIGURE_FILES]
+    + [f"{RESULTS}/rerun/maps/{g}.rrd" for g in MAP_GEOMETRIES]
 )
 
 # Look-up table design (workflow/rules/design.smk), when the config has a `design:` block.

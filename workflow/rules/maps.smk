@@ -66,8 +66,10 @@ rule maps_summary:
 
 
 rule map_figures:
-    # The middle grid of the study: the heat maps of every method's error and the bump steer.
+    # The middle grid of the study: the heat maps of every method's error, the bump steer and
+    # the recording.
     input:
+        geometry=lambda w: str(geometry_path(config, w.geometry)),
         errors=f"{RESULTS}/maps/{{geometry}}/{MAP_FIGURE_GRID}/errors.csv",
         nodes=f"{RESULTS}/maps/{{geometry}}/{MAP_FIGURE_GRID}/nodes.csv",
         toe=f"{RESULTS}/maps/{{geometry}}/{MAP_FIGURE_GRID}/toe.csv",
@@ -83,9 +85,12 @@ rule map_figures:
                     caption="../report/bump_steer.rst",
                     labels={"figure": "bump steer: {geometry}"}),
         bump_extra=[f"{RESULTS}/figures/maps/bump_steer_{{geometry}}.{e}" for e in ("pdf", "csv")],
+        # The corner along a path over the rectangle (rerun).
+        recording=f"{RESULTS}/rerun/maps/{{geometry}}.rrd",
     params:
         label=lambda w: geometry_label(config, w.geometry),
         grid=MAP_FIGURE_GRID,
+        maps=config.get("maps"),
     benchmark:
         bench("map_figures", "geometry")
     log:

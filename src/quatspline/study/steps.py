@@ -729,10 +729,34 @@ def maps_summary(summaries, out_csv, convergence_stem):
     figure_map_convergence(df, convergence_stem)
 
 
-def map_figures(errors_csv, nodes_csv, toe_csv, label, grid, error_stem, bump_stem):
-    """The figures ``map_error_{geometry}`` and ``bump_steer_{geometry}`` of one grid."""
+def map_figures(geometry_yaml, errors_csv, nodes_csv, toe_csv, label, grid, error_stem,
+                bump_stem, recording=None, maps=None):  # fmt: skip
+    """Figures ``map_error_{geometry}``, ``bump_steer_{geometry}`` of one grid; its recording.
+
+    With ``recording`` (a path) and ``maps`` (the config's block), the rerun
+    recording of the corner along a path over the rectangle: the exact frame,
+    the not-a-knot surface of the grid's nodes and bilinear slerp.
+    """
     from quatspline.study.figures.maps import figure_bump_steer, figure_map_error
 
     figure_map_error(errors_csv, nodes_csv, error_stem,
                      f"{label}, grid {grid}: angle error of the interpolants")
     figure_bump_steer(toe_csv, bump_stem, f"{label}, grid {grid}: bump steer")  # fmt: skip
+    if recording is None:
+        return
+    from scipy.spatial.transform import Rotation
+
+    from quatspline.study.recordings.maps import map_path, write_map_recording
+    from quatspline.study.studies.map_peers import MAP_PEERS
+    from quatspline.surface import QuaternionSurface
+    from quatspline.suspension import load_model
+
+    nodes = pd.read_csv(nodes_csv)
+    t, r = np.unique(nodes.travel_mm.to_numpy()), np.unique(nodes.rack_mm.to_numpy())
+    rot = Rotation.from_quat(nodes[["qx", "qy", "qz", "qw"]].to_numpy())
+    pt, pr = map_path(maps["travel_range"], maps["rack_range"])
+    methods = {"surface not-a-knot": QuaternionSurface(t, r, rot)(pt, pr),
+               "bilinear-slerp": MAP_PEERS["bilinear-slerp"](t, r, rot)(pt, pr)}  # fmt: skip
+    model = load_model(geometry_yaml)
+    write_map_recording(recording, model, pt, pr, methods, f"quatspline maps {model.geometry.name}",
+                        geometry=model.geometry.name, grid=grid)  # fmt: skip
