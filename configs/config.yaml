@@ -83,7 +83,9 @@ maps:
   placements: {travel: uniform, rack: uniform}
   boundaries: [[not-a-knot, not-a-knot], [natural, natural], [paper, paper]]
   peers: [bilinear-slerp, bicubic-quat, bicubic-rotvec, nested-rotationspline]
-  tolerances: [1.0e-5, 1.0e-6]       # rad, map design
+  # Map design per tolerance (rad; quatspline.design.design_map against uniform points with
+  # the paper's ends): opt-in, ~30-60 s per geometry; configs/runs/maps-full.yaml has it.
+  tolerances: []
 # Users' own look-up tables: a name, a CSV in any layout `quatspline fit` reads (`options`:
 # time_column, orientation, columns, scalar_first, euler, degrees) and an optional dense
 # truth CSV (travel, qx..qw or r11..r33, optional wc_x..wc_z). They run through the variants

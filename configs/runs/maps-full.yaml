@@ -10,4 +10,4 @@ maps:
   placements: {travel: uniform, rack: uniform}
   boundaries: [[not-a-knot, not-a-knot], [natural, natural], [paper, paper]]
   peers: [bilinear-slerp, bicubic-quat, bicubic-rotvec, nested-rotationspline]
-  tolerances: [1.0e-5, 1.0e-6]
+  tolerances: [1.0e-4, 1.0e-5]      # the map design (results/maps/{geometry}/design.csv)

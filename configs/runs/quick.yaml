@@ -22,4 +22,4 @@ maps:         # one small grid on a coarse truth (the full grid: configs/config.
   placements: {travel: uniform, rack: uniform}
   boundaries: [[not-a-knot, not-a-knot], [paper, paper]]
   peers: [bilinear-slerp, bicubic-quat, bicubic-rotvec, nested-rotationspline]
-  tolerances: [1.0e-4]
+  tolerances: []

@@ -54,7 +54,7 @@ SMALL = dict(
         "placements": {"travel": "uniform", "rack": "uniform"},
         "boundaries": [["not-a-knot", "not-a-knot"], ["paper", "paper"]],
         "peers": ["bilinear-slerp", "bicubic-quat", "bicubic-rotvec", "nested-rotationspline"],
-        "tolerances": [1e-4],
+        "tolerances": [],
     },
 )
 

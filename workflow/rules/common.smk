@@ -128,6 +128,9 @@ MAP_OUTPUTS = (
     + [f"{RESULTS}/figures/maps/{k}_{g}.{e}" for g in MAP_GEOMETRIES
        for k in ("map_error", "bump_steer") for e in FIGURE_FILES]
     + [f"{RESULTS}/rerun/maps/{g}.rrd" for g in MAP_GEOMETRIES]
+    + ([f"{RESULTS}/maps/{g}/design.csv" for g in MAP_GEOMETRIES]
+       + [f"{RESULTS}/figures/map_design.{e}" for e in FIGURE_FILES]
+       if MAPS.get("tolerances") else [])
 )
 
 # Look-up table design (workflow/rules/design.smk), when the config has a `design:` block.

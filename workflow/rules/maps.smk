@@ -101,3 +101,39 @@ rule map_figures:
 
 localrules:
     maps_summary,
+
+
+rule map_design:
+    # Opt-in (maps.tolerances): a certified design costs tens of seconds per tolerance.
+    input:
+        geometry=lambda w: str(geometry_path(config, w.geometry)),
+        code=step_code("map_design"),
+    output:
+        f"{RESULTS}/maps/{{geometry}}/design.csv",
+    params:
+        maps=config.get("maps"),
+    benchmark:
+        bench("map_design", "geometry")
+    log:
+        f"{LOGS}/maps/{{geometry}}/design.log",
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    script:
+        "../scripts/map_design.py"
+
+
+rule map_design_figure:
+    input:
+        designs=[f"{RESULTS}/maps/{g}/design.csv" for g in MAP_GEOMETRIES],
+        code=step_code("map_design_figure"),
+    output:
+        png=study_report(f"{RESULTS}/figures/map_design.png", "Steered corners (2-D maps)",
+                         "grid nodes needed per tolerance", "../report/map_design.rst"),
+        extra=[f"{RESULTS}/figures/map_design.{e}" for e in ("pdf", "csv")],
+    benchmark:
+        bench("map_design_figure")
+    log:
+        f"{LOGS}/maps/design_figure.log",
+    script:
+        "../scripts/map_design_figure.py"

@@ -32,6 +32,8 @@ __all__ = [
     "fit_case",
     "geometry_comparison",
     "geometry_figures",
+    "map_design",
+    "map_design_figure",
     "map_figures",
     "map_fit",
     "map_reference",
@@ -760,3 +762,20 @@ def map_figures(geometry_yaml, errors_csv, nodes_csv, toe_csv, label, grid, erro
     model = load_model(geometry_yaml)
     write_map_recording(recording, model, pt, pr, methods, f"quatspline maps {model.geometry.name}",
                         geometry=model.geometry.name, grid=grid)  # fmt: skip
+
+
+def map_design(geometry_yaml, geometry, maps, out_csv):
+    """``results/maps/{geometry}/design.csv``: map design per tolerance of the ``maps`` block."""
+    from quatspline.study.studies.map_design import map_design_study
+    from quatspline.suspension import load_model
+
+    table = map_design_study(load_model(geometry_yaml), geometry, maps["travel_range"],
+                             maps["rack_range"], maps["tolerances"])  # fmt: skip
+    write_csv(table, out_csv)
+
+
+def map_design_figure(design_csvs, stem):
+    """The figure ``map_design`` over every geometry's design table."""
+    from quatspline.study.figures.maps import figure_map_design
+
+    figure_map_design(pd.concat([pd.read_csv(p) for p in design_csvs], ignore_index=True), stem)

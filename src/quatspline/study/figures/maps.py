@@ -22,6 +22,7 @@ __all__ = [
     "DEFAULT_TOE_METHODS",
     "figure_bump_steer",
     "figure_map_convergence",
+    "figure_map_design",
     "figure_map_error",
     "short_label",
 ]
@@ -374,4 +375,50 @@ def figure_bump_steer(toe_csv, stem, title: str, methods=None):
             fontsize="medium",
         )
         fig.suptitle(title)
+        return save_figure(fig, stem, data)
+
+
+def figure_map_design(design_csv, stem):
+    """Grid nodes needed per tolerance: the designed map against uniform points with paper ends.
+
+    Parameters
+    ----------
+    design_csv : path or DataFrame
+        Rows of :func:`quatspline.study.studies.map_design.map_design_study`
+        (``geometry, tol_rad, method, nodes``, ...), any geometries.
+    stem : path
+        Output path without suffix.
+
+    Returns
+    -------
+    list of Path
+        PNG, PDF and CSV written.
+
+    Notes
+    -----
+    One panel: nodes ``nt * nr`` against the tolerance (rad), log-log, a colour
+    per geometry, solid for ``design_map`` (its placements and not-a-knot
+    ends), dashed for the uniform grid with the paper's ends. The data CSV:
+    ``geometry, tol_rad, method, nt, nr, nodes, max_err_rad``.
+    """
+    cols = ("geometry", "tol_rad", "method", "nt", "nr", "nodes", "max_err_rad")
+    data = _read(design_csv, "design", cols)[list(cols)]
+    data = data.sort_values(["geometry", "method", "tol_rad"], kind="stable").reset_index(drop=True)
+    with style():
+        colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        fig, ax = plt.subplots(figsize=(7.5, 4.8), layout="constrained")
+        for k, geometry in enumerate(dict.fromkeys(data.geometry)):
+            for method, ls in (("design_map", "-"), ("uniform, paper ends", "--")):
+                d = data[(data.geometry == geometry) & (data.method == method)]
+                if d.empty:
+                    continue
+                ax.plot(d.tol_rad, d.nodes, ls=ls, marker="o", color=colors[k % len(colors)],
+                        label=f"{geometry}: {method}")  # fmt: skip
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.invert_xaxis()
+        ax.set_xlabel("tolerance (rad, max angle error, certified)")
+        ax.set_ylabel("grid nodes nt x nr")
+        ax.set_title("Map design: nodes needed (solid: design_map, dashed: uniform, paper ends)")
+        ax.legend(fontsize="small", loc="upper left")
         return save_figure(fig, stem, data)
