@@ -77,7 +77,8 @@ maps:
   # geometries: a list of `geometries` (default: all of them)
   travel_range: [-80.0, 80.0]        # mm
   rack_range: [-60.0, 60.0]          # mm
-  truth_grid: [201, 121]             # exact samples, travel x rack
+  # exact samples, travel x rack (2 mm; configs/runs/maps-full.yaml: 201 x 121, 1 mm)
+  truth_grid: [81, 61]
   # The 65 x 33 grid as well: configs/runs/maps-full.yaml (another ~20 s on 2 cores).
   grids: [[17, 9], [33, 17]]
   placements: {travel: uniform, rack: uniform}

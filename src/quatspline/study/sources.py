@@ -96,13 +96,20 @@ def imports_of(path: Path, nodes=None, parents=True) -> set[Path]:
     ``parents``: also the ``__init__.py`` of every package on the way, which
     Python runs first; False gives only the modules named.
     """
+    if nodes is None:
+        return set(_imports_of_file(path, parents))
     package = _package_of(path)
-    nodes = ast.walk(_parse(path)) if nodes is None else nodes
     names = []
     for node in nodes:
         if isinstance(node, ast.Import | ast.ImportFrom):
             names += _imported(node, package)
     return _targets(names, parents) - {path}
+
+
+@functools.cache
+def _imports_of_file(path: Path, parents: bool) -> frozenset[Path]:
+    """:func:`imports_of` a whole file (cached: the workflow asks for many steps)."""
+    return frozenset(imports_of(path, ast.walk(_parse(path)), parents))
 
 
 def import_graph() -> dict[Path, set[Path]]:

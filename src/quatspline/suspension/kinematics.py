@@ -325,6 +325,12 @@ class SuspensionCorner:
         lo, hi = self.travel_limits()
         corners = [(t0, r0), (t0, r1), (t1, r0), (t1, r1)]
         tt, rr = np.meshgrid(np.linspace(t0, t1, samples), np.linspace(r0, r1, samples))
+        if lo <= t0 and t1 <= hi:
+            try:  # the whole sample grid at once; point by point only to locate a failure
+                self._theta(tt.ravel(), rr.ravel())
+                return Reach(True, None, "")
+            except ValueError:
+                pass
         for t, r in corners + list(zip(tt.ravel(), rr.ravel(), strict=True)):
             if not lo <= t <= hi:
                 return Reach(False, (t, r), f"travel {t:g} mm is outside [{lo:.6g}, {hi:.6g}] mm")

@@ -29,6 +29,7 @@ __all__ = [
 
 DEFAULT_TOE_METHODS = (f"{SURFACE} not-a-knot/not-a-knot", "bilinear-slerp", "bicubic-quat")
 ERROR_FLOOR_RAD = 1e-16  # errors below (exact zeros at the nodes) are drawn at this floor
+NODE_ERROR_RAD = 1e-13  # errors below: a sample on a grid node (rounding level), not in the scale
 TOE_ERROR_FLOOR_DEG = 1e-12
 _COORDS = ("travel_mm", "rack_mm")
 _ORDER_TITLE = "method: order p = -d log(max err) / d log(sqrt(nodes))"
@@ -86,8 +87,9 @@ def figure_map_error(errors_csv, nodes_csv, stem, title: str):
     Each panel shows ``log10`` of the error (an image of the uniform truth grid,
     ``pcolormesh`` for another,
     errors below :data:`ERROR_FLOOR_RAD` drawn at it), all with one colour
-    scale: from the floor of the 1st percentile of all errors to the ceiling of
-    their max (lower values saturate). The data CSV is the errors table, sorted
+    scale: from the floor of the 1st percentile of the errors above
+    :data:`NODE_ERROR_RAD` (samples on grid nodes are exact to rounding) to the
+    ceiling of their max (lower values saturate). The data CSV is the errors table, sorted
     travel-major, in rad.
     """
     errors = _read(errors_csv, "errors", _COORDS)
@@ -101,19 +103,20 @@ def figure_map_error(errors_csv, nodes_csv, stem, title: str):
     if not np.isfinite(stacked).all():
         raise ValueError("errors: non-finite angle errors")
     vmax = float(np.ceil(stacked.max()))
-    vmin = min(float(np.floor(np.quantile(stacked, 0.01))), vmax - 1.0)
+    # Samples on grid nodes are exact (rounding level): left out of the scale, they saturate.
+    above = stacked[stacked > np.log10(NODE_ERROR_RAD)]
+    low = float(np.quantile(above, 0.01)) if above.size else vmax - 1.0
+    vmin = min(float(np.floor(low)), vmax - 1.0)
     ncol = min(4, len(methods))
     nrow = -(-len(methods) // ncol)
     with style():
-        fig, axes = plt.subplots(
-            nrow,
-            ncol,
-            figsize=(10.0, 2.3 * nrow + 1.0),
-            sharex=True,
-            sharey=True,
-            squeeze=False,
-            layout="constrained",
-        )
+        height = 2.3 * nrow + 1.0
+        fig, axes = plt.subplots(nrow, ncol, figsize=(10.0, height), sharex=True, sharey=True,
+                                 squeeze=False)  # fmt: skip
+        # A fixed layout (constrained layout's tight boxes cost seconds here).
+        bottom, top = 0.55 / height, 1.0 - 0.45 / height
+        fig.subplots_adjust(left=0.07, right=0.89, bottom=bottom, top=top, wspace=0.08,
+                            hspace=0.45 / 2.3)  # fmt: skip
         flat = axes.ravel()
         for ax, m in zip(flat, methods, strict=False):
             mesh = _heat_map(ax, t, r, logs[m].reshape(t.size, r.size).T, vmin, vmax)
@@ -137,7 +140,8 @@ def figure_map_error(errors_csv, nodes_csv, stem, title: str):
                 ax.set_xlabel("travel (mm)")
         for ax in axes[:, 0]:
             ax.set_ylabel("rack (mm)")
-        cbar = fig.colorbar(mesh, ax=flat[: len(methods)].tolist(), extend="min", shrink=0.9)
+        cax = fig.add_axes((0.91, bottom, 0.015, top - bottom))
+        cbar = fig.colorbar(mesh, cax=cax, extend="min")
         cbar.set_label("log10 angle error (rad)")
         fig.suptitle(f"{title} (dots: grid nodes)")
         return save_figure(fig, stem, errors)
@@ -344,9 +348,12 @@ def figure_bump_steer(toe_csv, stem, title: str, methods=None):
     typical = min(float(np.median(np.abs(d.toe_err_deg))) for _, d in data.groupby("method"))
     bottom = min(max(TOE_ERROR_FLOOR_DEG, typical / 100.0), top / 10.0)
     with style():
-        fig = plt.figure(figsize=(10.0, 4.8), layout="constrained")
-        left, right = fig.subfigures(1, 2, width_ratios=[1.0, 1.6])
-        ax = left.subplots()
+        # A fixed grid (no constrained layout: its tight boxes of log axes cost seconds).
+        fig = plt.figure(figsize=(10.0, 4.8))
+        ratios = [1.9, 0.35] + [1.0] * len(methods)
+        grid = fig.add_gridspec(1, len(methods) + 2, width_ratios=ratios, left=0.07, right=0.99,
+                                bottom=0.27, top=0.82, wspace=0.08)  # fmt: skip
+        ax = fig.add_subplot(grid[0, 0])
         for c, rack in zip(colors, racks, strict=True):
             d = toe[toe.rack_mm == rack]
             ax.plot(d.travel_mm, d.exact, color=c, lw=1.6, label=f"rack {rack:g} mm")
@@ -354,7 +361,8 @@ def figure_bump_steer(toe_csv, stem, title: str, methods=None):
         ax.set_ylabel("toe (deg)")
         ax.set_title("exact toe on the rack lines")
         ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3, fontsize="small")
-        eaxes = right.subplots(1, len(methods), sharey=True, squeeze=False)[0]
+        eaxes = [fig.add_subplot(grid[0, 2])]
+        eaxes += [fig.add_subplot(grid[0, 3 + k], sharey=eaxes[0]) for k in range(len(methods) - 1)]
         for eax, m in zip(eaxes, methods, strict=True):
             dm = data[data.method == m]
             for c, rack in zip(colors, racks, strict=True):
@@ -368,12 +376,14 @@ def figure_bump_steer(toe_csv, stem, title: str, methods=None):
             eax.set_yscale("log")
             eax.set_title(short_label(m), fontsize="medium")
             eax.set_xlabel("travel (mm)")
+            if eax is not eaxes[0]:
+                eax.tick_params(labelleft=False)
         eaxes[0].set_ylim(bottom, top * 3.0)
         eaxes[0].set_ylabel("|toe error| (deg)")
-        right.suptitle(
-            "toe error of the interpolants, |method - exact| (colours: rack lines)",
-            fontsize="medium",
-        )
+        box0, box1 = eaxes[0].get_position(), eaxes[-1].get_position()
+        fig.text(0.5 * (box0.x0 + box1.x1), 0.9,
+                 "toe error of the interpolants, |method - exact| (colours: rack lines)",
+                 ha="center", va="bottom", fontsize="medium")  # fmt: skip
         fig.suptitle(title)
         return save_figure(fig, stem, data)
 
