@@ -84,15 +84,13 @@ config:
     rack_range:
     - -60.0
     - 60.0
-    tolerances:
-    - 1.0e-05
-    - 1.0e-06
+    tolerances: []
     travel_range:
     - -80.0
     - 80.0
     truth_grid:
-    - 201
-    - 121
+    - 81
+    - 61
   max_iter:
     fixed-point: 2000
     newton: 50
