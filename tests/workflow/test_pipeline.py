@@ -184,8 +184,10 @@ def test_html_report_opens_on_the_study(small_run):
     ):
         assert text in html, text
     landing = (small_run / "results/report/landing.rst").read_text()
-    # fig3_error, fig4_error_zoom, peers, geometries, design_points_vs_tolerance
-    assert landing.count("data:image/png;base64") == 5
+    # fig3_error, fig4_error_zoom, peers, geometries, design_points_vs_tolerance,
+    # map_convergence
+    assert landing.count("data:image/png;base64") == 6
+    assert "Steered corners (2-D maps)" in html  # the maps figures' subcategory
 
 
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium is not installed")
