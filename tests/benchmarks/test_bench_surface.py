@@ -56,14 +56,18 @@ def tables():
 
 @pytest.mark.parametrize("n", N_QUERY)
 @pytest.mark.parametrize("method", ["QuaternionSurface", "QuaternionBSpline", "RotationSpline"])
-def test_surface_evaluate(benchmark, tables, method, n):
+def test_surface_evaluate(benchmark, tables, method, n, rounds):
     rng = np.random.default_rng(1)
     tq, rq = rng.uniform(-80.0, 80.0, n), rng.uniform(-60.0, 60.0, n)
     f = tables[method]
     call = (lambda: f(tq, rq)) if method == "QuaternionSurface" else (lambda: f(tq))
     call()
     _label(benchmark, "surface_evaluate", method, n)
-    assert len(benchmark(call)) == n
+    if n >= 10**6:  # a second per call: fixed rounds, no calibration
+        out = benchmark.pedantic(call, rounds=max(rounds, 1) * 2 - 1, iterations=1)
+    else:
+        out = benchmark(call)
+    assert len(out) == n
 
 
 @pytest.mark.parametrize("method", ["QuaternionSurface", "QuaternionBSpline", "RotationSpline"])
@@ -77,7 +81,7 @@ def test_surface_point(benchmark, tables, method):
 
 @pytest.mark.parametrize("grid", GRIDS, ids=[f"{a}x{b}" for a, b in GRIDS])
 @pytest.mark.parametrize("method", ["QuaternionSurface", f"QuaternionSurface{NUMPY}"])
-def test_surface_fit(benchmark, monkeypatch, method, grid):
+def test_surface_fit(benchmark, monkeypatch, method, grid, rounds):
     if method.endswith(NUMPY):
         monkeypatch.setenv(compiled.ENV, "0")
     elif not compiled.enabled():
@@ -85,5 +89,9 @@ def test_surface_fit(benchmark, monkeypatch, method, grid):
     t, r, rot = _truth(*grid)
     QuaternionSurface(t, r, rot)
     _label(benchmark, "surface_fit", method, grid[0] * grid[1])
-    surface = benchmark(QuaternionSurface, t, r, rot)
+    if method.endswith(NUMPY):  # up to a second per fit: fixed rounds, no calibration
+        surface = benchmark.pedantic(QuaternionSurface, args=(t, r, rot),
+                                     rounds=max(rounds, 1) * 2 - 1, iterations=1)  # fmt: skip
+    else:
+        surface = benchmark(QuaternionSurface, t, r, rot)
     assert surface.residual <= 1e-12
