@@ -10,7 +10,7 @@ from quatspline.surface import INNER_BOUNDARIES as RACK_BOUNDARIES
 
 __all__ = [
     "add_fit_options", "add_table_options", "fit_map", "fit_pose", "is_map", "map_boundary",
-    "read_user_map", "read_user_table",
+    "read_user_map", "read_user_table", "table_error",
 ]  # fmt: skip
 
 
@@ -143,6 +143,12 @@ def read_user_table(path, args, **extra):
     return read_table(path, **table_reader_options(args), **extra)
 
 
+def table_error(table, exc: Exception) -> CommandError:
+    """``exc`` as one line naming the table's file (once)."""
+    msg = str(exc)
+    return CommandError(msg if msg.startswith(table.path) else f"{table.path}: {msg}")
+
+
 def fit_pose(table, boundary, solver):
     """:class:`~quatspline.pose.PoseSpline` of ``table``; problems name the file."""
     from quatspline.pose import PoseSpline
@@ -152,8 +158,7 @@ def fit_pose(table, boundary, solver):
     except ConvergenceError as exc:
         raise CommandError(f"{table.path}: the {solver} solver did not converge: {exc}") from None
     except ValueError as exc:
-        msg = str(exc)
-        raise CommandError(msg if msg.startswith(table.path) else f"{table.path}: {msg}") from None
+        raise table_error(table, exc) from None
 
 
 def is_map(path, args) -> bool:
@@ -187,5 +192,4 @@ def fit_map(table, boundary):
     try:
         return PoseSurface.from_table(table, boundary)
     except (ConvergenceError, ValueError) as exc:
-        msg = str(exc)
-        raise CommandError(msg if msg.startswith(table.path) else f"{table.path}: {msg}") from None
+        raise table_error(table, exc) from None

@@ -40,6 +40,7 @@ from quatspline.cli._table import (
     map_boundary,
     read_user_map,
     read_user_table,
+    table_error,
 )
 from quatspline.errors import ConvergenceError
 
@@ -77,16 +78,18 @@ def run(args) -> int:
         truth = read_table(args.truth, time_column=args.time_column)
         report = measure_error(fit_pose(table, args.boundary, args.solver), truth)
     else:
-        try:
-            report = estimate_error(table, args.boundary, args.solver)
-        except ConvergenceError as exc:
-            raise CommandError(f"{table.path}: a refit did not converge: {exc}") from None
-        except ValueError as exc:
-            msg = str(exc)
-            raise CommandError(
-                msg if msg.startswith(table.path) else f"{table.path}: {msg}"
-            ) from None
+        report = _estimate(estimate_error, table, args.boundary, args.solver)
     return _report(args, report, f"{len(table)} points, boundary {args.boundary}")
+
+
+def _estimate(estimate, table, *args):
+    """The error estimated from the table alone; a failed refit as one line."""
+    try:
+        return estimate(table, *args)
+    except ConvergenceError as exc:
+        raise CommandError(f"{table.path}: a refit did not converge: {exc}") from None
+    except ValueError as exc:
+        raise table_error(table, exc) from None
 
 
 def _check_map(args):
@@ -99,15 +102,7 @@ def _check_map(args):
         truth = read_map_table(args.truth, table.rack_column, time_column=args.time_column)
         report = measure_map_error(fit_map(table, boundary), truth)
     else:
-        try:
-            report = estimate_map_error(table, boundary)
-        except ConvergenceError as exc:
-            raise CommandError(f"{table.path}: a refit did not converge: {exc}") from None
-        except ValueError as exc:
-            msg = str(exc)
-            raise CommandError(
-                msg if msg.startswith(table.path) else f"{table.path}: {msg}"
-            ) from None
+        report = _estimate(estimate_map_error, table, boundary)
     nt, nr = table.shape
     return report, f"{nt} x {nr} map, boundary {'/'.join(boundary)}"
 

@@ -53,6 +53,7 @@ reproducible). Angles in rad.
 
 from __future__ import annotations
 
+import abc
 import time
 
 import numpy as np
@@ -77,7 +78,7 @@ __all__ = [
 _ROTVEC_LIMIT = 0.9 * np.pi  # largest node angle from the centre node (rad), bicubic-rotvec
 
 
-class MapPeer:
+class MapPeer(abc.ABC):
     """Base of the map peers: grid checks, query checks and broadcasting.
 
     Parameters
@@ -138,8 +139,9 @@ class MapPeer:
         out = self._evaluate(t, r)
         return out[0] if scalar else out
 
-    def _evaluate(self, t: np.ndarray, r: np.ndarray) -> Rotation:  # pragma: no cover
-        raise NotImplementedError
+    @abc.abstractmethod
+    def _evaluate(self, t: np.ndarray, r: np.ndarray) -> Rotation:
+        """Rotations at checked 1-D query arrays (each peer's interpolation)."""
 
 
 class BilinearSlerp(MapPeer):
