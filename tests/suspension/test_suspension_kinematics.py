@@ -120,6 +120,41 @@ def test_travel_root_find_full_precision(hmmwv):
     assert np.max(np.abs(back - t)) <= 1e-15
 
 
+def test_travel_solve_two_evaluations_and_its_gathered_state(any_model):
+    # The Hermite start on the table is good to ~1e-11 rad, so one Newton step reaches
+    # working precision and the second confirms it: two chain evaluations for any batch.
+    # The state gathered from the iterations is the chain's at the returned angles.
+    chain, calls = any_model._chain, []
+    evaluate = chain.evaluate
+
+    def counting(*args, **kwargs):
+        calls.append(1)
+        return evaluate(*args, **kwargs)
+
+    t = np.concatenate([np.linspace(-80, 80, 801), [0.0, -80.0, 80.0]])
+    chain.evaluate = counting
+    try:
+        th, state = any_model._map.theta(t, chain=True)
+    finally:
+        del chain.evaluate
+    assert len(calls) == 2
+    again = evaluate(th, order=1)
+    for name in ("quat", "wheel_center", "matrix", "travel", "d_travel", "omega"):
+        np.testing.assert_array_equal(getattr(state, name), getattr(again, name))
+    step = (any_model._map.direction * (again.travel - t)) / (again.d_travel)
+    assert np.max(np.abs(step.astype(float))) <= 4 * np.finfo(np.longdouble).eps
+
+
+def test_steered_solve_gathers_the_state_at_its_rack(any_model):
+    t = np.linspace(-60, 60, 41)
+    rack = np.where(np.arange(t.size) % 3 == 0, 0.0, np.linspace(-30, 30, t.size))
+    th, state = any_model._theta(t, rack, state=True)
+    r = rack.astype(np.longdouble)
+    again = any_model._chain.evaluate(th, order=1, rack=r)
+    np.testing.assert_array_equal(state.quat, again.quat)
+    np.testing.assert_array_equal(state.wheel_center, again.wheel_center)
+
+
 def _geom_with(g, **points):
     from quatspline.suspension import Geometry
 

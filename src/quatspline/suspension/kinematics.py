@@ -201,8 +201,8 @@ class SuspensionCorner:
             ) from None
         return t, np.atleast_1d(t).astype(float), np.atleast_1d(r).astype(float)
 
-    def _theta(self, ts, rs):
-        return steering.solve_theta(self._chain, self._map, ts, rs)
+    def _theta(self, ts, rs, state=False):
+        return steering.solve_theta(self._chain, self._map, ts, rs, state=state)
 
     def lower_arm_angle(self, travel, rack=0.0) -> np.ndarray:
         """Lower-arm angle in rad (right-handed about rear -> front pivot axis) at ``travel`` mm."""
@@ -253,8 +253,7 @@ class SuspensionCorner:
     def pose(self, travel, rack=0.0) -> Pose:
         """Upright rotation, wheel centre and all hardpoints at ``travel`` and ``rack`` (mm)."""
         t, ts, rs = self._inputs(travel, rack)
-        r = rs if np.any(rs) else None
-        c = self._chain.evaluate(self._theta(ts, rs), order=0, rack=r)
+        _, c = self._theta(ts, rs, state=True)
         return self._finish(t, Pose, self._pose_from_chain(ts, c, rs), {})
 
     def _pose_from_chain(self, ts, c, rs) -> dict:
@@ -353,8 +352,7 @@ class SuspensionCorner:
 
     def _angles(self, travel, rack):
         t, ts, rs = self._inputs(travel, rack)
-        r = rs if np.any(rs) else None
-        c = self._chain.evaluate(self._theta(ts, rs), order=0, rack=r)
+        _, c = self._theta(ts, rs, state=True)
         camber, toe = self._alignment(c.matrix)
         return t.shape, camber.astype(float), toe.astype(float)
 

@@ -33,6 +33,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from quatspline.suspension.closed_form import WORKING_DTYPE
+from quatspline.suspension.travel_map import ChainGather
 
 __all__ = ["partials", "solve_theta"]
 
@@ -41,13 +42,16 @@ _EPS = np.finfo(_X).eps
 _MAX_ITER = 60
 
 
-def solve_theta(chain, travel_map, travel, rack) -> np.ndarray:
+def solve_theta(chain, travel_map, travel, rack, state: bool = False):
     """Lower-arm angles (working precision) where ``S(theta, rack) = travel``.
 
     ``travel``, ``rack`` (n,) mm. Where every rack is 0 this is the
     un-steered solve of :meth:`.travel_map.TravelMap.theta` (the same numbers);
     else Newton steps from it with the exact ``dS/dtheta`` at that rack, until
-    a step is below ``4 eps max(1, |theta|)``.
+    a step is below ``4 eps max(1, |theta|)`` (the angle returned is the
+    iterate evaluated last, within working precision of the root).
+    ``state=True`` returns ``(theta, chain state)``: the chain's order-1 state
+    at those angles and racks, gathered from the iterations.
 
     Raises
     ------
@@ -57,22 +61,30 @@ def solve_theta(chain, travel_map, travel, rack) -> np.ndarray:
     """
     travel = np.asarray(travel, dtype=float)
     rack = np.asarray(rack, dtype=float)
-    th = travel_map.theta(travel)
     if not np.any(rack):
-        return th
+        return travel_map.theta(travel, chain=state)
+    gather = None
+    if state:  # the un-steered points keep their state from the un-steered solve
+        th, flat = travel_map.theta(travel, chain=True)
+        gather = ChainGather(th.size)
+        gather.put(np.arange(th.size), np.ones(th.size, dtype=bool), flat)
+    else:
+        th = travel_map.theta(travel)
     target = travel.astype(_X)
     active = np.flatnonzero(rack != 0.0)
     for _ in range(_MAX_ITER):
         if active.size == 0:
-            return th
+            return (th, gather.state()) if state else th
         c = chain.evaluate(th[active], order=1, rack=rack[active])
         ok = (c.h2_u > 0) & (c.h2_t > 0) & (c.sin_ab > 0) & (c.d_travel * travel_map.ds0 > 0)
         if not np.all(ok):
             k = active[np.flatnonzero(~ok)[0]]
             raise _unreachable(chain, travel[k], rack[k])
         step = (c.travel - target[active]) / c.d_travel
-        th[active] = th[active] - step
         done = np.abs(step) <= 4.0 * _EPS * np.maximum(1.0, np.abs(th[active]))
+        th[active] = np.where(done, th[active], th[active] - step)
+        if gather is not None:
+            gather.put(active, done, c)
         active = active[~done]
     raise _unreachable(chain, travel[active[0]], rack[active[0]], "Newton did not converge")
 

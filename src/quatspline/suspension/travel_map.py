@@ -10,12 +10,14 @@ assembles (both sphere intersections exist, the upright frame is defined) and
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
 from quatspline.errors import ConvergenceError
 from quatspline.suspension.closed_form import WORKING_DTYPE, ClosedFormChain
 
-__all__ = ["TravelMap"]
+__all__ = ["ChainGather", "TravelMap"]
 
 _X = WORKING_DTYPE
 _EPS = np.finfo(_X).eps
@@ -56,7 +58,9 @@ class TravelMap:
             [np.linspace(lo, _X(0), half, dtype=_X), np.linspace(_X(0), hi, half, dtype=_X)[1:]]
         )
         self._theta_grid = grid
-        self._g_grid = self.direction * chain.evaluate(grid, order=0).travel
+        on_grid = chain.evaluate(grid, order=1)
+        self._g_grid = self.direction * on_grid.travel
+        self._dg_grid = self.direction * on_grid.d_travel  # > 0 where monotone
         if np.any(np.diff(self._g_grid) <= 0.0):
             raise ValueError(
                 f"geometry {chain.geometry.name!r}: travel is not monotone in the lower-arm angle"
@@ -94,30 +98,55 @@ class TravelMap:
                 outside = mid
         return inside
 
-    def theta(self, travel: np.ndarray, max_iter: int = 200) -> np.ndarray:
+    def _start(self, target: np.ndarray):
+        """Bracket ``[a, b]`` of the table and the cubic Hermite start in it."""
+        grid, gg, dg = self._theta_grid, self._g_grid, self._dg_grid
+        k = np.clip(np.searchsorted(gg, target), 1, grid.size - 1)
+        a, b = grid[k - 1].copy(), grid[k].copy()
+        h = gg[k] - gg[k - 1]
+        u = (target - gg[k - 1]) / h
+        # theta(g) on [g_{k-1}, g_k]: values and slopes 1 / g' at both ends
+        th = (
+            (1.0 + 2.0 * u) * (1.0 - u) ** 2 * a
+            + u * (1.0 - u) ** 2 * h / dg[k - 1]
+            + u * u * (3.0 - 2.0 * u) * b
+            - u * u * (1.0 - u) * h / dg[k]
+        )
+        secant = a + u * (b - a)
+        th = np.where(np.isfinite(th) & (th >= a) & (th <= b), th, secant)
+        return a, b, th
+
+    def theta(self, travel: np.ndarray, max_iter: int = 200, chain: bool = False):
         """Lower-arm angle (rad, working precision) at travels (mm) inside :attr:`travel_limits`.
 
-        Newton steps on ``s(theta) - travel`` with the exact ``ds/dtheta``,
-        falling back to bisection whenever a step leaves the current bracket;
-        stops when a step is below ``4 eps max(1, |theta|)``.
+        Newton steps on ``s(theta) - travel`` with the exact ``ds/dtheta`` from
+        a cubic Hermite start on the 257-point table (both ``s`` and
+        ``ds/dtheta`` known there, so the start is good to ~1e-12 rad and two
+        steps reach working precision), falling back to bisection whenever a
+        step leaves the current bracket. A point is done when the next step is
+        below ``4 eps max(1, |theta|)``; the angle returned is the iterate the
+        chain was last evaluated at, which that step shows to be within
+        working precision of the root.
+
+        ``chain=True`` returns ``(theta, state)``: the chain's order-1 state at
+        those angles (:meth:`ClosedFormChain.evaluate` fields), gathered from
+        the Newton iterations, so a caller needs no further evaluation.
 
         Raises
         ------
         ConvergenceError
             If some point has not converged after ``max_iter`` iterations.
         """
-        grid, gg = self._theta_grid, self._g_grid
         # the float64 limits may round just outside the working-precision range
-        target = np.clip(self.direction * np.asarray(travel, dtype=_X), gg[0], gg[-1])
-        k = np.clip(np.searchsorted(gg, target), 1, grid.size - 1)
-        a, b = grid[k - 1].copy(), grid[k].copy()
-        fa, fb = gg[k - 1] - target, gg[k] - target
-        th = np.where(fb == 0.0, b, a - fa * (b - a) / (fb - fa))
-        th = np.where(fa == 0.0, a, th)
-        active = np.flatnonzero((fa != 0.0) & (fb != 0.0))
+        target = np.clip(self.direction * np.asarray(travel, dtype=_X), *self._g_grid[[0, -1]])
+        a, b, th = self._start(target)
+        if chain and th.size == 0:
+            return th, self.chain.evaluate(th, order=1)
+        gather = ChainGather(th.size) if chain else None
+        active = np.arange(th.size)
         for _ in range(max_iter):
             if active.size == 0:
-                return th
+                return (th, gather.state()) if chain else th
             c = self.chain.evaluate(th[active], order=1)
             f = self.direction * c.travel - target[active]
             fp = self.direction * c.d_travel
@@ -128,9 +157,10 @@ class TravelMap:
                 new = x - f / fp
             inside = np.isfinite(new) & (new > a[active]) & (new < b[active])
             new = np.where(inside, new, 0.5 * (a[active] + b[active]))
-            new = np.where(f == 0.0, x, new)
             done = (np.abs(new - x) <= 4.0 * _EPS * np.maximum(1.0, np.abs(x))) | (f == 0.0)
-            th[active] = new
+            th[active] = np.where(done, x, new)
+            if gather is not None:
+                gather.put(active, done, c)
             active = active[~done]
         resid = self.direction * self.chain.evaluate(th[active], order=0).travel - target[active]
         raise ConvergenceError(
@@ -138,3 +168,29 @@ class TravelMap:
             iterations=max_iter,
             residual=float(np.max(np.abs(resid))),
         )
+
+
+class ChainGather:
+    """The chain states of points that converge in different Newton iterations.
+
+    Parameters
+    ----------
+    n : int
+        Number of points.
+    """
+
+    def __init__(self, n: int):
+        self.n, self._fields = n, {}
+
+    def put(self, active: np.ndarray, done: np.ndarray, state) -> None:
+        """Keep the rows of ``state`` (evaluated at points ``active``) where ``done``."""
+        rows = active[done]
+        for name, value in vars(state).items():
+            if isinstance(value, np.ndarray) and value.shape[:1] == active.shape:
+                if name not in self._fields:
+                    self._fields[name] = np.empty((self.n, *value.shape[1:]), dtype=value.dtype)
+                self._fields[name][rows] = value[done]
+
+    def state(self) -> SimpleNamespace:
+        """The kept rows, one per point in order, as a chain-state namespace."""
+        return SimpleNamespace(**self._fields)
