@@ -50,7 +50,14 @@ TABLES = {
             "acceleration_jump": 1e-10,
         },
     },
-    "claims.csv": {"keys": ["id"], "exact": ["check", "verdict"], "skip": ["detail", "quote"]},
+    # A claim measured below 1e-9 is a round-off-level quantity (theta_e at the data
+    # points, the C2 jumps): its verdict is compared exactly, its value by the floor.
+    "claims.csv": {
+        "keys": ["id"],
+        "exact": ["check", "verdict"],
+        "skip": ["detail", "quote"],
+        "floor": {"measured": 1e-9},
+    },
     "convergence_orders.csv": {"keys": ["method", "boundary"], "exact": [], "skip": []},
     "solver_study.csv": {
         "keys": ["geometry", "n", "variant"],
@@ -95,6 +102,10 @@ FIGURE_DATA = {
     # theta_e at the data points is round-off (1e-16..1e-14 rad) and moves with
     # the BLAS kernels; every error the figure is about lies above 1e-13 rad.
     "boundary_conditions.csv": {"floor": {"theta_e": 1e-13}},
+    # The exact truth is float64-rounded (an angle moves by up to ~2e-16 rad, the
+    # table's data with it); a max error moves by a few 1e-16 rad (atol 1e-15 rad),
+    # theta_e by that over the mean spacing angle (>= 2.3e-4 rad at n = 513): 1e-11.
+    "convergence.csv": {"atols": {"max_theta_e": 1e-11, "interior_max_theta_e": 1e-11}},
     "knots.csv": {"floor": {"theta_e": 1e-13}},
     "fig3_error.csv": {"floor": {"theta_e": 1e-13}},
     "fig4_error_zoom.csv": {"floor": {"theta_e": 1e-13}},
@@ -140,18 +151,19 @@ def compare_tables(
     limit=20,
     status=None,
     rtols=None,
+    atols=None,
 ) -> list[str]:
     """Differences between two tables, one readable line each (empty: equal).
 
     Rows are matched on ``keys`` (or by position when there are none).
     Numeric columns not in ``exact`` may differ by ``atol + rtol * |baseline|``
-    (``rtols``: column -> its own rtol); NaN equals NaN; a column in ``floor``
+    (``rtols``, ``atols``: column -> its own rtol, atol); NaN equals NaN; a column in ``floor``
     (name -> value) also matches when both values are at most that floor
     (round-off level quantities). ``status``: ``(column, value)``; a row where
     either table's ``column`` is not ``value`` is compared on that column only
     (the other numbers of a failed case are chaotic).
     """
-    floor, rtols = floor or {}, rtols or {}
+    floor, rtols, atols = floor or {}, rtols or {}, atols or {}
     out = []
     keys = list(keys)
     if set(actual.columns) != set(baseline.columns):
@@ -188,7 +200,7 @@ def compare_tables(
         numeric = pd.api.types.is_numeric_dtype(vb) and pd.api.types.is_numeric_dtype(va)
         if numeric and col not in exact:
             x, y = va.to_numpy(float), vb.to_numpy(float)
-            tol = atol + rtols.get(col, rtol) * np.abs(y)
+            tol = atols.get(col, atol) + rtols.get(col, rtol) * np.abs(y)
             ok = (np.abs(x - y) <= tol) | (np.isnan(x) & np.isnan(y))
             if col in floor:
                 ok |= (np.abs(x) <= floor[col]) & (np.abs(y) <= floor[col])
