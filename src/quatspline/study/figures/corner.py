@@ -65,8 +65,11 @@ def _groups(xyz, h, v):
 
 
 def _place_labels(fig, ax, groups):
-    """Annotate each group of points where its label overlaps no label placed before."""
-    fig.canvas.draw()  # fixes the limits, so display coordinates hold
+    """Annotate each group of points where its label overlaps no label placed before.
+
+    The figure must have been drawn once (that fixes the limits, so display
+    coordinates hold).
+    """
     placed = []
     for at, names in groups:
         text = " / ".join(names)
@@ -132,6 +135,7 @@ def corner_figure(geometry_yaml, stem, title: str | None = None):
             "y left, z up)",
             fontsize=10,
         )
+        fig.canvas.draw()
         for ax, (h, v, _) in zip(axes, _VIEWS, strict=True):
             _place_labels(fig, ax, _groups(xyz, h, v))
         return save_figure(fig, stem, pts)
