@@ -76,11 +76,16 @@ def _method_rows(ev):
     return rows
 
 
+def _round_off(v: float) -> str:
+    """A round-off-level value to one digit: its last digits move with the CPU's kernels."""
+    return f"{v:.0e}"
+
+
 def _datapoint_error(ev, claim):
     rows = _method_rows(ev)
     v = float(rows.datapoint_max_err.max())
     worst = rows.loc[rows.datapoint_max_err.idxmax()]
-    return v, f"max theta_e at the data points {v:.2e} ({worst.geometry}, n = {worst.n})", False
+    return v, f"max theta_e at the data points {_round_off(v)} ({worst.geometry}, n = {worst.n})", False
 
 
 def _argmax_outside(ev, claim):
@@ -177,7 +182,7 @@ def _c2(ev, claim):
     return (
         v,
         (
-            f"max relative jump at the knots: velocity/acceleration {v:.1e}; the jerk "
+            f"max relative jump at the knots: velocity/acceleration {_round_off(v)}; the jerk "
             f"jumps by at least {j:.2f} (so the check can see a jump)"
         ),
         False,
