@@ -18,11 +18,15 @@ from quatspline.study.regression import (
     DATA_ONLY_FIGURES,
     DESIGN_FIGURE,
     FIGURE_DATA,
+    SAMPLED_FIGURE_DIR,
     TABLES,
     compare_designs,
     compare_png,
+    compare_sampled,
     compare_tables,
     config_mismatch,
+    sample_rows,
+    sampled_spec,
 )
 
 pytestmark = pytest.mark.regression
@@ -86,6 +90,44 @@ def test_figure_data_matches_baseline(results, name):
         kw = {"rtol": 1e-6, "atol": 1e-14} | FIGURE_DATA.get(name, {})
         diffs = compare_tables(actual, base, name=f"figures/{name}", **kw)
     assert not diffs, "\n".join(diffs)
+
+
+def _sampled_files():
+    folder = BASELINE / SAMPLED_FIGURE_DIR
+    return sorted(p.name for p in folder.glob("*.csv")) if folder.is_dir() else []
+
+
+@pytest.mark.parametrize("name", _sampled_files())
+def test_sampled_map_figure_data_matches_baseline(results, name):
+    actual = pd.read_csv(results / SAMPLED_FIGURE_DIR / name)
+    base = pd.read_csv(BASELINE / SAMPLED_FIGURE_DIR / name)
+    diffs = compare_sampled(actual, base, sampled_spec(name), f"{SAMPLED_FIGURE_DIR}/{name}")
+    assert not diffs, "\n".join(diffs)
+
+
+def test_sampled_baselines_catch_a_changed_error_and_a_lost_row():
+    name = _sampled_files()[0]
+    base = pd.read_csv(BASELINE / SAMPLED_FIGURE_DIR / name)
+    spec = sampled_spec(name)
+    full = base.copy()  # the results hold more rows than the baseline: those are not compared
+    extra = full.iloc[[0]].copy()
+    extra[spec["keys"][0]] += 0.5
+    assert not compare_sampled(pd.concat([full, extra]), base, spec, name)
+    bad = full.copy()
+    column = [c for c in base.columns if c not in spec["keys"]][-1]
+    k = int(np.flatnonzero(base[column].abs().to_numpy() > 1e-9)[0])
+    bad.loc[k, column] *= 1.0 + 1e-4
+    assert any(column in d for d in compare_sampled(bad, base, spec, name))
+    assert compare_sampled(full.drop(index=k), base, spec, name)
+
+
+def test_sample_rows_keeps_every_fourth_value_of_each_grid_column():
+    table = pd.DataFrame(
+        [(t, r, t * r) for t in range(9) for r in range(5)], columns=["t", "r", "e"]
+    )
+    kept = sample_rows(table, ["t", "r"], every=4)
+    assert sorted(set(kept.t)) == [0, 4, 8] and sorted(set(kept.r)) == [0, 4]
+    assert len(kept) == 6
 
 
 @pytest.mark.parametrize("name", [n for n in _figure_files("png") if n not in DATA_ONLY_FIGURES])

@@ -119,6 +119,22 @@ DATA_ONLY_FIGURES = (
     "design_points_vs_tolerance.png",
     "robustness.png",  # its cells print the median step counts of the fitted seeds
 )
+# The maps' per-geometry figure data (figures/maps/): a heat map holds an error at
+# every truth sample (~5000 rows a geometry), so its baseline keeps every
+# SAMPLED_EVERY-th travel and rack (and the bump steer every SAMPLED_EVERY-th travel);
+# the results are compared on the baseline's rows. Errors are absolute (rad, deg):
+# the truth's float64 rounding moves an angle error by a few 1e-16 rad (atol 1e-15)
+# and a toe error by a few ulps of a toe of ~25 deg (atol 1e-12 deg).
+SAMPLED_FIGURE_DATA = {
+    "map_error_*.csv": {"grid": ["travel_mm", "rack_mm"], "keys": ["travel_mm", "rack_mm"]},
+    "bump_steer_*.csv": {
+        "grid": ["travel_mm"],
+        "keys": ["rack_mm", "travel_mm", "method"],
+        "atols": {"toe_err_deg": 1e-12},
+    },
+}
+SAMPLED_FIGURE_DIR = "figures/maps"
+SAMPLED_EVERY = 4
 #: The design figure's data: see compare_designs.
 DESIGN_FIGURE = "design_points_vs_tolerance.csv"
 #: Relative spread of a design's certified max error between CPUs (measured: 3.7 %
@@ -295,6 +311,33 @@ def _dotted(d, key):
     return d
 
 
+def sampled_spec(name: str) -> dict | None:
+    """The :data:`SAMPLED_FIGURE_DATA` entry of a file name (``None``: not sampled)."""
+    from fnmatch import fnmatch
+
+    return next((v for k, v in SAMPLED_FIGURE_DATA.items() if fnmatch(name, k)), None)
+
+
+def sample_rows(table: pd.DataFrame, grid, every: int = SAMPLED_EVERY) -> pd.DataFrame:
+    """The rows at every ``every``-th distinct value (first included) of each ``grid`` column."""
+    keep = np.ones(len(table), dtype=bool)
+    for col in grid:
+        values = np.unique(table[col].to_numpy())
+        keep &= table[col].isin(values[::every]).to_numpy()
+    return table[keep].reset_index(drop=True)
+
+
+def compare_sampled(actual: pd.DataFrame, baseline: pd.DataFrame, spec: dict, name: str):
+    """:func:`compare_tables` of a sampled baseline against the same rows of ``actual``."""
+    keys = spec["keys"]
+    rows = actual.set_index(keys).index.isin(baseline.set_index(keys).index)
+    missing_grid = len(baseline) - int(rows.sum())
+    out = [f"{name}: {missing_grid} baseline rows missing"] if missing_grid else []
+    return out + compare_tables(
+        actual[rows], baseline, keys, name=name, atols=spec.get("atols"), rtol=1e-6, atol=1e-15
+    )
+
+
 def baseline_files(results: Path) -> list[Path]:
     """The result files that have baselines, relative to ``results``."""
     results = Path(results)
@@ -305,6 +348,11 @@ def baseline_files(results: Path) -> list[Path]:
             for p in results.glob(pattern)
             if not p.name.startswith(UNREPRODUCIBLE) and not p.stem.endswith("-failed-diff")
         )
+    files += sorted(
+        p.relative_to(results)
+        for p in (results / SAMPLED_FIGURE_DIR).glob("*.csv")
+        if sampled_spec(p.name) is not None
+    )
     return files
 
 
@@ -312,11 +360,18 @@ def update_baselines(results, baseline_dir) -> list[Path]:
     """Copy the current results that have baselines into ``baseline_dir``."""
     import shutil
 
+    from quatspline.study.csv_output import write_csv
+
     results, baseline_dir = Path(results), Path(baseline_dir)
     copied = []
     for rel in baseline_files(results):
         (baseline_dir / rel).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(results / rel, baseline_dir / rel)
+        spec = sampled_spec(rel.name) if rel.parent == Path(SAMPLED_FIGURE_DIR) else None
+        if spec is None:
+            shutil.copyfile(results / rel, baseline_dir / rel)
+        else:
+            table = sample_rows(pd.read_csv(results / rel), spec["grid"])
+            write_csv(table, baseline_dir / rel)
         copied.append(baseline_dir / rel)
     return copied
 
