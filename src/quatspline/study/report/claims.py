@@ -85,7 +85,8 @@ def _datapoint_error(ev, claim):
     rows = _method_rows(ev)
     v = float(rows.datapoint_max_err.max())
     worst = rows.loc[rows.datapoint_max_err.idxmax()]
-    return v, f"max theta_e at the data points {_round_off(v)} ({worst.geometry}, n = {worst.n})", False
+    where = f"({worst.geometry}, n = {worst.n})"
+    return v, f"max theta_e at the data points {_round_off(v)} {where}", False
 
 
 def _argmax_outside(ev, claim):
