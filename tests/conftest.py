@@ -9,6 +9,10 @@ settings.register_profile(
 settings.register_profile("ci", parent=settings.get_profile("default"), derandomize=True)
 settings.load_profile("ci" if os.environ.get("CI") else "default")
 
+# The export tests' fixtures (tests/export/export_build.py, on the pythonpath): a module
+# of its own, since test modules import its helpers by name.
+pytest_plugins = ["export_build"]
+
 PEDANTIC_ROUNDS = 3  # rounds of the slow (pedantic) benchmarks in a normal benchmark run
 
 

@@ -6,7 +6,9 @@ they are), rotation matrices (r11..r33) or Euler angles (--euler SEQ). With
 wheel-centre columns wc_x,wc_y,wc_z (mm) the positions are fitted too, with a
 C2 cubic on the same knots. SPLINE.json is the orientation spline's file
 (QuaternionBSpline.load reads it) with the wheel-centre fit and the table's
-column layout in its metadata; `quatspline eval` evaluates it.
+column layout in its metadata (and with --spin-axis X Y Z the wheel's spin
+axis, for the camber and toe of `quatspline export`); `quatspline eval`
+evaluates it.
 
 A steered map (a rack_mm column, or --rack-column NAME; rows in any order
 forming a full travel x rack grid) is fitted as a QuaternionSurface with the
@@ -20,8 +22,10 @@ Examples:
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
+from quatspline.cli import CommandError
 from quatspline.cli._table import (
     add_fit_options,
     add_table_options,
@@ -47,12 +51,27 @@ def add_arguments(parser) -> None:
         help="where to write the fitted spline (JSON)",
     )
     add_fit_options(parser)
+    parser.add_argument(
+        "--spin-axis", nargs=3, type=float, metavar=("X", "Y", "Z"),
+        help="the wheel's spin axis at the design pose (e.g. 0 1 0), stored in the file's "
+        "metadata for camber and toe (`quatspline export`)",
+    )  # fmt: skip
+
+
+def _spin_axis(args) -> dict:
+    """``{"spin_axis": [x, y, z]}`` for the metadata, or ``{}`` without ``--spin-axis``."""
+    if args.spin_axis is None:
+        return {}
+    if not all(map(math.isfinite, args.spin_axis)) or not any(args.spin_axis):
+        raise CommandError(f"--spin-axis must be finite and not zero, got {args.spin_axis}")
+    return {"spin_axis": list(args.spin_axis)}
 
 
 def run(args) -> int:
     """Read, fit, save; one line on stdout says what was written."""
+    extra = _spin_axis(args)  # checked before the fit
     if is_map(args.table, args):
-        return _run_map(args)
+        return _run_map(args, extra)
     table = read_user_table(args.table, args)
     pose = fit_pose(table, args.boundary, args.solver)
     meta = {
@@ -60,7 +79,7 @@ def run(args) -> int:
         "time_column": table.time_column,
         "rows": len(table),
         "wheel_centre": pose.has_position,
-    }
+    } | extra
     out = Path(args.output)
     if out.parent != Path("."):
         out.parent.mkdir(parents=True, exist_ok=True)
@@ -82,7 +101,7 @@ def _output(args) -> Path:
     return out
 
 
-def _run_map(args) -> int:
+def _run_map(args, extra) -> int:
     boundary = map_boundary(args)
     table = read_user_map(args.table, args)
     pose = fit_map(table, boundary)
@@ -93,7 +112,7 @@ def _run_map(args) -> int:
         "rack_column": table.rack_column,
         "rows": nt * nr,
         "wheel_centre": pose.has_position,
-    }
+    } | extra
     out = _output(args)
     pose.save(out, metadata=meta)
     s = pose.orientation
