@@ -34,6 +34,7 @@ GROUPS = {
     "surface_evaluate": "query pairs (the surface) or times (the curves)",
     "surface_point": "query pairs or times per call",
     "surface_fit": "grid nodes (travel x rack)",
+    "export_query": "table points (each call: 1000 single queries; the C in a C loop)",
 }
 COLUMNS = ["group", "method", "n", "median_s", "min_s", "rounds", "ratio_vs_scipy"]
 # One colour per method (numpy-path twins share it) across the panels, in the
