@@ -146,7 +146,7 @@ def test_fit(benchmark, monkeypatch, method, n, rounds):
     if method.endswith(NUMPY):
         monkeypatch.setenv(compiled.ENV, "0")
     elif method != REFERENCE and not compiled.enabled():
-        pytest.skip("numba not installed: the compiled solves are not available")
+        pytest.skip("the compiled solves are off (numba not installed, or QUATSPLINE_COMPILED=0)")
     t, r = smooth_path(n)
     fit = _fitter(method, t, r)
     _label(benchmark, "fit", method, n)

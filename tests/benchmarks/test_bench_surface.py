@@ -85,7 +85,7 @@ def test_surface_fit(benchmark, monkeypatch, method, grid, rounds):
     if method.endswith(NUMPY):
         monkeypatch.setenv(compiled.ENV, "0")
     elif not compiled.enabled():
-        pytest.skip("numba not installed: the compiled solves are not available")
+        pytest.skip("the compiled solves are off (numba not installed, or QUATSPLINE_COMPILED=0)")
     t, r, rot = _truth(*grid)
     QuaternionSurface(t, r, rot)
     _label(benchmark, "surface_fit", method, grid[0] * grid[1])

@@ -82,8 +82,11 @@ rule run_benchmarks:
     threads: 2  # the whole machine, so nothing else runs beside the timings
     resources:
         runtime=30,
+    # The suite times the default path (compiled where numba is installed) and its numpy
+    # twins itself, whatever the pipeline's compiled_solves (QUATSPLINE_COMPILED of the jobs).
     shell:
-        "python -m pytest {input.tests} --benchmark-only -q -p no:cacheprovider "
+        "QUATSPLINE_COMPILED=1 python -m pytest {input.tests} --benchmark-only -q "
+        "-p no:cacheprovider "
         "--benchmark-max-time={params.max_time} --benchmark-min-rounds={params.min_rounds} "
         "--benchmark-json={output} > {log} 2>&1"
 
