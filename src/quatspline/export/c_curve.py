@@ -26,7 +26,7 @@ import numpy as np
 
 from quatspline import __version__
 from quatspline.export.c_curve_header import ALIGN_DATA, ALIGN_DECL, HEADER, WC_DATA, WC_DECL
-from quatspline.export.c_text import array, literal
+from quatspline.export.c_text import ALIGN_BODY, array, fill, macro
 
 __all__ = ["C_BODY", "ROTATION_AT", "curve_sources"]
 
@@ -266,31 +266,7 @@ int @N@_wheel_center(double t, int order, double c[3])
 }
 """
 
-_ALIGN_BODY = r"""
-int @N@_alignment(double t, double *camber_deg, double *toe_deg)
-{
-    double q[4], a[3];
-    const double deg = 180.0 / 3.141592653589793;
-    const double *a0 = @N@_spin_axis;
-    const int status = @N@_rotation(t, q);
-    if (status != @N@_OK) {
-        *camber_deg = *toe_deg = NAN;
-        return status;
-    }
-    {
-        const double x = q[0], y = q[1], z = q[2], w = q[3];
-        a[0] = (1 - 2 * (y * y + z * z)) * a0[0] + 2 * (x * y - z * w) * a0[1]
-               + 2 * (x * z + y * w) * a0[2];
-        a[1] = 2 * (x * y + z * w) * a0[0] + (1 - 2 * (x * x + z * z)) * a0[1]
-               + 2 * (y * z - x * w) * a0[2];
-        a[2] = 2 * (x * z - y * w) * a0[0] + 2 * (y * z + x * w) * a0[1]
-               + (1 - 2 * (x * x + y * y)) * a0[2];
-    }
-    *camber_deg = atan2(-a[2], hypot(a[0], a[1])) * deg;
-    *toe_deg = atan2(a[0], a[1]) * deg;
-    return status;
-}
-"""
+_ALIGN_BODY = fill(ALIGN_BODY, {"PARAMS": "double t", "ARGS": "t"})
 
 _CHECK_CLOSED = """
 static int check_time(double t)
@@ -315,17 +291,6 @@ _OVERFLOW = """    if (status == @N@_OK)
             if (!isfinite(v[k]))
                 status = @N@_ERR_OVERFLOW;
 """
-
-
-def _macro(x: float) -> str:
-    text = literal(x)
-    return f"({text})" if text.startswith("-") else text
-
-
-def _fill(text: str, values: dict) -> str:
-    for key, value in values.items():
-        text = text.replace(f"@{key}@", value)
-    return text
 
 
 def curve_sources(curve, name: str) -> dict[str, str]:
@@ -353,8 +318,8 @@ def curve_sources(curve, name: str) -> dict[str, str]:
         "BOUNDARY": s.boundary,
         "RANGE": where,
         "GUARD": f"{name.upper()}_H_QUATSPLINE",
-        "CTMIN": _macro(t[0]),
-        "CTMAX": _macro(t[-1]),
+        "CTMIN": macro(t[0]),
+        "CTMAX": macro(t[-1]),
         "EXTRAPOLATE": str(int(extrapolate)),
         "HAS_WC": str(int(has_wc)),
         "HAS_ALIGN": str(int(has_align)),
@@ -364,7 +329,7 @@ def curve_sources(curve, name: str) -> dict[str, str]:
         "ALIGN_DATA": ALIGN_DATA if has_align else "",
         "OVERFLOW": _OVERFLOW if extrapolate else "",
     }
-    header = _fill(_fill(HEADER, values), {"N": name})
+    header = fill(fill(HEADER, values), {"N": name})
     table = s._fast._table
     if table.shape != (t.size - 1, _ROW):
         raise ValueError(f"unexpected segment table of shape {table.shape}")
@@ -390,6 +355,6 @@ def curve_sources(curve, name: str) -> dict[str, str]:
         f"{name}.h. Do not edit. */\n#include \"{name}.h\"\n\n#include <math.h>\n\n"
         + "\n\n".join(data)
         + "\n"
-        + _fill(_fill(body, {"OVERFLOW": values["OVERFLOW"]}), {"N": name})
+        + fill(fill(body, {"OVERFLOW": values["OVERFLOW"]}), {"N": name})
     )
     return {f"{name}.h": header, f"{name}.c": source}

@@ -79,3 +79,45 @@ def default_name(stem: str) -> str:
         name = "t" + name
     name = name[:_MAX_NAME].rstrip("_")
     return name + "_table" if name in C_KEYWORDS else name
+
+
+def macro(x: float) -> str:
+    """A C literal safe inside a macro (parenthesised when negative)."""
+    text = literal(x)
+    return f"({text})" if text.startswith("-") else text
+
+
+def fill(text: str, values: dict) -> str:
+    """``text`` with every ``@KEY@`` replaced by ``values[KEY]``."""
+    for key, value in values.items():
+        text = text.replace(f"@{key}@", value)
+    return text
+
+
+# NAME_alignment of a curve (ARGS "t") or a map ("t, r"): camber and toe (deg) of the
+# spin axis rotated by NAME_rotation, the formulas of quatspline.suspension's alignment.
+ALIGN_BODY = r"""
+int @N@_alignment(@PARAMS@, double *camber_deg, double *toe_deg)
+{
+    double q[4], a[3];
+    const double deg = 180.0 / 3.141592653589793;
+    const double *a0 = @N@_spin_axis;
+    const int status = @N@_rotation(@ARGS@, q);
+    if (status != @N@_OK) {
+        *camber_deg = *toe_deg = NAN;
+        return status;
+    }
+    {
+        const double x = q[0], y = q[1], z = q[2], w = q[3];
+        a[0] = (1 - 2 * (y * y + z * z)) * a0[0] + 2 * (x * y - z * w) * a0[1]
+               + 2 * (x * z + y * w) * a0[2];
+        a[1] = 2 * (x * y + z * w) * a0[0] + (1 - 2 * (x * x + z * z)) * a0[1]
+               + 2 * (y * z - x * w) * a0[2];
+        a[2] = 2 * (x * z - y * w) * a0[0] + 2 * (y * z + x * w) * a0[1]
+               + (1 - 2 * (x * x + y * y)) * a0[2];
+    }
+    *camber_deg = atan2(-a[2], hypot(a[0], a[1])) * deg;
+    *toe_deg = atan2(a[0], a[1]) * deg;
+    return status;
+}
+"""
