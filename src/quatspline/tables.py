@@ -8,6 +8,7 @@ name, in any order; other columns are ignored (so the suite's own
 * Travel: ``travel_mm`` (mm, strictly increasing), or another column named
   by ``time_column``.
 * Orientation, one of
+
   - ``quaternion``: ``qx, qy, qz, qw`` (scalar-last, the default); with
     ``scalar_first=True`` four columns read as ``(w, x, y, z)``, by default
     named ``qw, qx, qy, qz``; other names via ``columns``;
@@ -16,6 +17,7 @@ name, in any order; other columns are ignored (so the suite's own
   - ``euler``: three angle columns (default ``euler_1, euler_2, euler_3``)
     with a scipy sequence (``"xyz"`` extrinsic, ``"XYZ"`` intrinsic), in rad
     or, with ``degrees=True``, in degrees.
+
   Without an explicit choice, the quaternion columns are used if present,
   else the matrix columns.
 * Optional wheel centre ``wc_x, wc_y, wc_z`` (mm); optional end rates for the
