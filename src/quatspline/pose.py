@@ -33,6 +33,9 @@ Its length: the curve's pose and the map's, read together, each with its file.
 
 from __future__ import annotations
 
+import bisect
+import functools
+
 import numpy as np
 from scipy.interpolate import CubicSpline, PPoly
 
@@ -200,6 +203,41 @@ class PoseSpline:
         s = self.orientation
         tq = validation.query_times(t, s.times[0], s.times[-1], s.extrapolate)
         return self.position(tq, order)
+
+    def point_jet(self, t: float) -> tuple:
+        """Everything a dynamics step needs at one travel ``t`` (mm), on Python floats.
+
+        Returns ``(quaternion, omega, alpha, position, velocity, acceleration)``
+        as lists: the orientation's :meth:`QuaternionBSpline.point_jet`
+        (scalar-last; body rate rad/mm and its derivative rad/mm^2) and the
+        wheel centre's cubic with its first two derivatives (mm, mm/mm,
+        1/mm), the same numbers as :meth:`__call__` and :meth:`wheel_centre`
+        to rounding (tested), at a fraction of their cost for one point.
+
+        Raises
+        ------
+        ValueError
+            Outside the travel range (unless extrapolating), or without positions.
+        """
+        q, w, a = self.orientation.point_jet(t)
+        if self.position is None:
+            raise ValueError("this pose spline has no wheel-centre positions (no wc_x, wc_y, wc_z)")
+        x = self._breaks
+        k = min(max(bisect.bisect_right(x, t) - 1, 0), len(x) - 2)
+        d = t - x[k]
+        c0, c1, c2, c3 = self._position_rows[k]
+        pos = [((c0[i] * d + c1[i]) * d + c2[i]) * d + c3[i] for i in range(3)]
+        vel = [(3.0 * c0[i] * d + 2.0 * c1[i]) * d + c2[i] for i in range(3)]
+        acc = [6.0 * c0[i] * d + 2.0 * c1[i] for i in range(3)]
+        return q, w, a, pos, vel, acc
+
+    @functools.cached_property
+    def _breaks(self) -> list:
+        return self.position.x.tolist()
+
+    @functools.cached_property
+    def _position_rows(self) -> list:
+        return np.transpose(self.position.c, (1, 0, 2)).tolist()  # (n - 1, 4, 3)
 
     def pose(self, t):
         """``(Rotation, wheel centre in mm)`` at travel ``t`` (mm); position None without one."""

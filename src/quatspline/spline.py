@@ -24,7 +24,12 @@ from scipy.spatial.transform import Rotation
 from quatspline import spline_file
 from quatspline.basis import segment
 from quatspline.basis.cumulative import KNOT_EXTENSIONS, cumulative_basis, extend_knots
-from quatspline.basis.segment_table import SegmentTable, evaluate_point, point_rows
+from quatspline.basis.segment_table import (
+    SegmentTable,
+    evaluate_point,
+    evaluate_point_jet,
+    point_rows,
+)
 from quatspline.errors import ConvergenceError, CurveWarning
 from quatspline.fit.end_conditions import BOUNDARIES
 from quatspline.fit.interpolation_fast import link_vectors, relative_angles
@@ -427,8 +432,8 @@ class QuaternionBSpline:
         if frame != "body":
             validation.choice(frame, _FRAMES, "frame")
         fast = order == 0 or (order == 1 and frame == "body")
-        if fast:
-            # One or a few query times: Python floats, point by point.
+        if fast or (order == 2 and frame == "body"):
+            # One or a few query times: Python floats, point by point (order 2 too).
             if type(t) is float or type(t) is int:
                 return self._point(float(t), order)
             arr = np.asarray(t)
@@ -454,13 +459,33 @@ class QuaternionBSpline:
             return from_unit_quat(out[0] if scalar else out)
         return out[0] if scalar else out
 
-    def _point_values(self, x: float, order: int) -> list:
-        """Quaternion or body rate at one time (Python floats; checks the range)."""
+    def point_jet(self, x: float) -> tuple:
+        """Quaternion, body rate and its derivative at one time ``x``: three lists of floats.
+
+        The scalar fast path of orders 0, 1 and 2 at once
+        (:func:`~quatspline.basis.segment_table.evaluate_point_jet`); checks
+        the range like :meth:`__call__`. Quaternion scalar-last, rates body
+        frame per unit of t and its square.
+        """
+        seg = self._point_segment(x)
+        try:
+            out = evaluate_point_jet(self._rows[seg], x)
+        except (ValueError, OverflowError):  # math.sin(inf): the polynomials overflowed
+            raise ValueError(_TOO_FAR) from None
+        if not all(math.isfinite(v) for part in out for v in part):
+            raise ValueError(_TOO_FAR)
+        return out
+
+    def _point_segment(self, x: float) -> int:
         times = self._times_list
         if not times[0] <= x <= times[-1]:
             if not self.extrapolate or not math.isfinite(x):
                 validation.query_times(x, self.times[0], self.times[-1], self.extrapolate)
-        seg = min(max(bisect.bisect_right(times, x) - 1, 0), len(times) - 2)
+        return min(max(bisect.bisect_right(times, x) - 1, 0), len(times) - 2)
+
+    def _point_values(self, x: float, order: int) -> list:
+        """Quaternion, body rate or its derivative at one time (Python floats; checks the range)."""
+        seg = self._point_segment(x)
         try:
             out = evaluate_point(self._rows[seg], x, order)
         except (ValueError, OverflowError):  # math.sin(inf): the polynomials overflowed

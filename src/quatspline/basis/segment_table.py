@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-__all__ = ["SegmentLookup", "SegmentTable", "evaluate_point", "point_rows"]
+__all__ = ["SegmentLookup", "SegmentTable", "evaluate_point", "evaluate_point_jet", "point_rows"]
 
 _BLOCK = 4096  # measured best on a 2-core x86_64 box (cache-resident temporaries)
 _MAX_BINS = 1 << 20
@@ -277,12 +277,15 @@ def point_rows(table, segments=None):
 
 
 def evaluate_point(g, t, order):
-    """One query on Python floats: quaternion (order 0) or body rate (order 1) as a list.
+    """One query on Python floats: quaternion (order 0), body rate (1) or its derivative (2).
 
     ``g`` is the segment's table row (:func:`point_rows`); the same formulas
     as :func:`_rotation` and :func:`_body_rate` with ``math`` functions
-    (about ten times faster than numpy calls for a single point).
+    (about ten times faster than numpy calls for a single point); order 2
+    is :func:`evaluate_point_jet`'s.
     """
+    if order == 2:
+        return evaluate_point_jet(g, t)[2]
     u = (t - g[0]) * g[1]
     p1 = g[2] + u * (g[3] + u * (g[4] + u * g[5]))
     p2 = g[6] + u * (g[7] + u * (g[8] + u * g[9]))
@@ -327,3 +330,56 @@ def evaluate_point(g, t, order):
         vy + c3 * ty - s3 * (n3z * tx - n3x * tz) + k3 * n3y,
         vz + c3 * tz - s3 * (n3x * ty - n3y * tx) + k3 * n3z,
     ]
+
+
+def _back(s, c, n, v):
+    """``v`` rotated by angle ``-2 phi`` about the unit axis ``n`` (``s, c = sin, cos phi``)."""
+    nx, ny, nz = n
+    vx, vy, vz = v
+    k = -2.0 * s
+    tx, ty, tz = k * (ny * vz - nz * vy), k * (nz * vx - nx * vz), k * (nx * vy - ny * vx)
+    return [
+        vx + c * tx - s * (ny * tz - nz * ty),
+        vy + c * ty - s * (nz * tx - nx * tz),
+        vz + c * tz - s * (nx * ty - ny * tx),
+    ]
+
+
+def evaluate_point_jet(g, t):
+    r"""Quaternion, body rate and its derivative at one time, as three lists of floats.
+
+    The recurrence of :func:`quatspline.basis.segment.evaluate` on one point
+    of a segment table row ``g`` (:func:`point_rows`): with the factors
+    :math:`A_m = \exp(2\varphi_m n_m)`, :math:`d_m = 2\dot\varphi_m n_m`,
+    :math:`d'_m = 2\ddot\varphi_m n_m` and :math:`y_k = A_m^T \omega^{(k)}`,
+
+    .. math:: \omega \leftarrow y_0 + d_m, \qquad
+              \dot\omega \leftarrow y_1 + y_0 \times d_m + d'_m
+
+    from :math:`\omega = d_1`, :math:`\dot\omega = d'_1`. Body frame
+    (:math:`\dot R = R[\omega]_\times`), per unit of ``t`` and per unit squared.
+    """
+    u = (t - g[0]) * g[1]
+    inv_h = g[1]
+    q = evaluate_point(g, t, 0)
+    axes = (g[18:21], g[21:24], g[24:27])
+    w = w1 = None
+    for m in range(3):
+        c0, c1, c2, c3 = g[2 + 4 * m : 6 + 4 * m]
+        n = axes[m]
+        k = 2.0 * (c1 + u * (2.0 * c2 + u * (3.0 * c3))) * inv_h
+        j = 2.0 * (2.0 * c2 + 6.0 * c3 * u) * inv_h * inv_h
+        d = [k * n[0], k * n[1], k * n[2]]
+        if m == 0:
+            w, w1 = d, [j * n[0], j * n[1], j * n[2]]
+            continue
+        p = c0 + u * (c1 + u * (c2 + u * c3))
+        s, c = math.sin(p), math.cos(p)
+        y0, y1 = _back(s, c, n, w), _back(s, c, n, w1)
+        w1 = [
+            y1[0] + y0[1] * d[2] - y0[2] * d[1] + j * n[0],
+            y1[1] + y0[2] * d[0] - y0[0] * d[2] + j * n[1],
+            y1[2] + y0[0] * d[1] - y0[1] * d[0] + j * n[2],
+        ]
+        w = [y0[0] + d[0], y0[1] + d[1], y0[2] + d[2]]
+    return q, w, w1
