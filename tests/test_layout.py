@@ -23,7 +23,7 @@ LAYERS = [
     ["fit"],
     ["spline_file", "spline", "continuity", "surface", "__init__"],
     ["pose", "tables", "map_tables", "accuracy", "map_accuracy", "suspension", "design",
-     "engines", "export"],
+     "engines", "export", "dynamics"],
     ["cli", "__main__", "study/csv_output", "study/sources"],
     ["study/plotting", "study/job_log"],
     ["study/studies"],
