@@ -27,7 +27,7 @@ from quatspline.dynamics.parameters import (
     parameters_from_mapping,
 )
 from quatspline.dynamics.roads import ROADS, HalfSineBump, SweptSine
-from quatspline.dynamics.simulate import Run, compare, simulate, step_halving
+from quatspline.dynamics.simulate import Run, compare, effect_halving, simulate, step_halving
 from quatspline.dynamics.sources import ExactKinematics, ReferenceKinematics, TableKinematics
 
 __all__ = [
@@ -41,6 +41,7 @@ __all__ = [
     "SweptSine",
     "TableKinematics",
     "compare",
+    "effect_halving",
     "load_parameters",
     "parameters_from_mapping",
     "simulate",

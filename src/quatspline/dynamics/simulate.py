@@ -13,7 +13,10 @@ first stage's evaluation (no extra query). The global error is ``O(h^4)``
 where the right-hand side is smooth; the tyre's lift-off and the road's
 kinks lower it locally. :func:`step_halving` measures it: the difference of
 the runs with ``h`` and ``h/2`` (times ``16/15``, Richardson, for smooth
-parts).
+parts). Each run's own error cancels almost entirely from the difference
+of two runs with the same scheme and step (a table's against exact):
+:func:`effect_halving` measures how much that difference moves when the step
+is halved, the integration error of the measured effect.
 
 Angles between orientations: ``2 atan2(|v|, |w|)`` of the relative quaternion
 (never ``arccos``).
@@ -27,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-__all__ = ["Run", "compare", "rotation_angle", "simulate", "step_halving"]
+__all__ = ["Run", "compare", "effect_halving", "rotation_angle", "simulate", "step_halving"]
 
 
 @dataclass(frozen=True)
@@ -194,3 +197,37 @@ def step_halving(corner, road, duration: float, dt: float) -> dict:
         )), fine.wall_time,
     )  # fmt: skip
     return compare(coarse, sub) | {"coarse": coarse, "fine": fine}
+
+
+def _differences(run: Run, reference: Run, every: int = 1) -> np.ndarray:
+    """Columns: travel (mm), relative rotation vector (rad, 3), spring force (N)."""
+    rel = Rotation.from_quat(reference.quaternion[::every]).inv() * Rotation.from_quat(
+        run.quaternion[::every]
+    )
+    return np.column_stack([
+        run.travel[::every] - reference.travel[::every],
+        rel.as_rotvec(),
+        run.spring_force[::every] - reference.spring_force[::every],
+    ])  # fmt: skip
+
+
+def effect_halving(corner, reference, road, duration: float, dt: float) -> dict:
+    """The integration error of the difference between two corners' runs, by step halving.
+
+    Runs ``corner`` and ``reference`` (e.g. a table's and the exact one) with
+    ``dt`` and ``dt / 2``. Returns ``effect``: the :func:`compare` of the two
+    ``dt`` runs; ``change``: the largest change of their difference between
+    the steps on the ``dt`` grid, under the same keys (travel in mm, the
+    relative rotation vector's change in rad, spring force in N); and the
+    four runs (``"runs"``: corner and reference at ``dt``, then at ``dt / 2``).
+    """
+    runs = [simulate(c, road, duration, h) for h in (dt, 0.5 * dt) for c in (corner, reference)]
+    coarse = _differences(runs[0], runs[1])
+    fine = _differences(runs[2], runs[3], every=2)
+    delta = np.abs(coarse - fine)
+    change = {
+        "max_travel_err_mm": float(delta[:, 0].max()),
+        "max_angle_err_rad": float(np.linalg.norm(coarse[:, 1:4] - fine[:, 1:4], axis=1).max()),
+        "max_spring_force_err_N": float(delta[:, 4].max()),
+    }
+    return {"effect": compare(runs[0], runs[1]), "change": change, "runs": runs}
