@@ -5,6 +5,7 @@ No network: no intersphinx; the few external names the docstrings use link by UR
 (``docs/_ext/external_links.py``).
 """
 
+import os
 import sys
 from pathlib import Path
 
@@ -72,6 +73,14 @@ numpydoc_xref_ignore = {
 # of other projects (numpy, scipy, Python) without an URL in external_links are let through.
 nitpicky = True
 nitpick_ignore_regex = [(r"py:.*", r"(?!quatspline\b).*")]
+
+# Maths renders in the browser with MathJax 3 from its CDN, as on the scientific-Python sites.
+# Offline (a machine without network, the docs test's screenshots): QUATSPLINE_DOCS_MATHJAX=
+# /usr/share/javascript/mathjax/MathJax.js (Debian's libjs-mathjax, MathJax 2) for a local copy.
+if os.environ.get("QUATSPLINE_DOCS_MATHJAX"):
+    mathjax_path = Path(os.environ["QUATSPLINE_DOCS_MATHJAX"]).as_uri() + "?config=TeX-AMS_CHTML"
+    mathjax3_config = None
+    mathjax2_config = {"tex2jax": {"processClass": "math", "ignoreClass": "tex2jax_ignore"}}
 
 html_theme = "pydata_sphinx_theme"
 html_title = "quatspline"

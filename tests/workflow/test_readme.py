@@ -1,9 +1,11 @@
-"""Every command of README.md works, run as a newcomer would, in a temporary clone.
+"""Every command of README.md and of the docs' pages works, run as a newcomer would.
 
-Each ```sh block of README.md is split into commands (backslash continuations
-joined) and run in order with bash in one temporary copy of the repository's
-tracked files; each ```python block is run with this interpreter. A command
-added to the README is picked up without touching this file. The few commands
+Each ```sh block of README.md and of the documentation's Markdown pages (docs/**/*.md,
+README first, then the pages in path order) is split into commands (backslash
+continuations joined) and run in order with bash in one temporary copy of the
+repository's tracked files; each ```python block is run with this interpreter. A command
+added to the README or to a page is picked up without touching this file (blocks meant
+to be read, not run, are ```text). The few commands
 exercised differently are listed in ELSEWHERE (with the reason) and DRY_RUN
 (run with `-n`, with the reason); a skip always says why.
 
@@ -29,6 +31,8 @@ pytestmark = pytest.mark.pipeline
 
 REPO = Path(__file__).resolve().parents[2]
 README = REPO / "README.md"
+# The documentation's pages (docs/_build is the build output).
+DOC_PAGES = sorted(p for p in (REPO / "docs").rglob("*.md") if "_build" not in p.parts)
 BASELINE = REPO / "tests" / "regression" / "baseline"
 
 # (pattern, reason): commands that are not run here.
@@ -42,6 +46,11 @@ ELSEWHERE = [
     ),
     (r"^pytest$", "the test line itself"),
     (
+        r"sphinx-build ",
+        "the docs build (and `pip install -e` would re-point the running venv at the "
+        "temporary clone): tests/docs/test_docs.py builds the site, warnings as errors",
+    ),
+    (
         r"^apt-get install",
         "a one-time system set-up (apt, and `pip install -e` would re-point the running venv "
         "at the temporary clone); the screenshot command after it is run when chromium is there",
@@ -51,6 +60,7 @@ ELSEWHERE = [
 DRY_RUN = [
     (r"benchmarks$", "timings take minutes of both cores and are not reproducible"),
     (r"geometries=\[sedan\]", "the whole study on one geometry; the quick overlay runs its rules"),
+    (r"geometries=\[mycar\]", "the whole study on a copied corner; the dry run checks its config"),
 ]
 # Commands that need the full grid's results/.
 NEEDS_FULL_GRID = re.compile(
@@ -59,27 +69,30 @@ NEEDS_FULL_GRID = re.compile(
 )
 
 
-def readme_blocks():
-    """(language, text) of every fenced code block of README.md, in order."""
-    return re.findall(r"^```(\w+)\n(.*?)^```", README.read_text(encoding="utf-8"), re.M | re.S)
+def readme_blocks(path=README):
+    """(language, text) of every fenced code block of a Markdown file, in order."""
+    return re.findall(r"^```(\w+)\n(.*?)^```", path.read_text(encoding="utf-8"), re.M | re.S)
 
 
 def readme_commands():
-    """Every command of the README's sh blocks (continuations joined) and python blocks."""
+    """(file, language, text): every command of the sh blocks (continuations joined) and
+    every python block of README.md, then of the docs' pages."""
     out = []
-    for lang, text in readme_blocks():
-        if lang == "sh":
-            joined = re.sub(r"\\\n\s*", " ", text)
-            out += [("sh", line.strip()) for line in joined.splitlines() if line.strip()]
-        elif lang == "python":
-            out.append(("python", text))
+    for path in (README, *DOC_PAGES):
+        name = path.relative_to(REPO).as_posix()
+        for lang, text in readme_blocks(path):
+            if lang == "sh":
+                joined = re.sub(r"\\\n\s*", " ", text)
+                out += [(name, "sh", line.strip()) for line in joined.splitlines() if line.strip()]
+            elif lang == "python":
+                out.append((name, "python", text))
     return out
 
 
 def _id(cmd):
-    lang, text = cmd
+    name, lang, text = cmd
     first = text.strip().splitlines()[0]
-    return f"{lang}: {first[:70]}"
+    return f"{name}: {lang}: {first[:70]}"
 
 
 def _match(table, text):
@@ -118,14 +131,19 @@ def clone(tmp_path_factory):
 
 def test_readme_has_commands():
     cmds = readme_commands()
-    assert len([c for c in cmds if c[0] == "sh"]) >= 8
-    assert any("--configfile" in t for _, t in cmds) and any("--config " in t for _, t in cmds)
+    assert len([c for c in cmds if c[1] == "sh"]) >= 8
+    assert any("--configfile" in t for *_, t in cmds) and any("--config " in t for *_, t in cmds)
+    # every page of the user guide and the getting-started page show code that runs
+    pages = {name for name, *_ in cmds}
+    assert "README.md" in pages and "docs/getting_started.md" in pages
+    for page in ("curve", "design", "tables", "suspension", "maps", "export", "pipeline"):
+        assert f"docs/guide/{page}.md" in pages, page
 
 
 @pytest.mark.parametrize("cmd", readme_commands(), ids=_id)
 def test_readme_command(clone, cmd):
     work, full = clone
-    lang, text = cmd
+    _, lang, text = cmd
     if lang == "python":
         proc = subprocess.run(
             [sys.executable, "-c", text], cwd=work, capture_output=True, text=True, timeout=600
