@@ -100,7 +100,20 @@ class ErrorReport:
 
 
 def coarse_indices(n: int, factor: int) -> np.ndarray:
-    """About every ``factor``-th of ``n`` indices, both ends kept, near-uniform in index."""
+    """About every ``factor``-th of ``n`` indices, both ends kept, near-uniform in index.
+
+    Parameters
+    ----------
+    n : int
+        Number of indices (table rows).
+    factor : int
+        Coarsening factor (2 or 4 in the estimate).
+
+    Returns
+    -------
+    ndarray of int
+        Increasing indices, ``0`` and ``n - 1`` included.
+    """
     m = int(np.ceil((n - 1) / factor)) + 1
     return np.unique(np.round(np.linspace(0.0, n - 1, m)).astype(int))
 
@@ -131,6 +144,18 @@ def measure_error(pose: PoseSpline, truth) -> ErrorReport:
 
     Truth samples outside the pose's travel range are left out; at least one
     must lie inside.
+
+    Parameters
+    ----------
+    pose : quatspline.pose.PoseSpline
+        The fitted table.
+    truth : quatspline.tables.Table
+        Dense exact samples (orientation, optionally the wheel centre).
+
+    Returns
+    -------
+    ErrorReport
+        ``method="truth"``.
     """
     t = pose.times
     inside = (truth.travel >= t[0]) & (truth.travel <= t[-1])
@@ -186,10 +211,24 @@ def estimate_error(
 ) -> ErrorReport:
     """Estimate the max interpolation error of ``table`` without a truth (module docstring).
 
-    ``table`` is a :class:`quatspline.tables.Table`; ``boundary``, ``solver``
-    and ``options`` are those of the fit whose error is estimated. The
-    coarsest refit needs enough points for ``boundary`` (4 for not-a-knot),
+    The coarsest refit needs enough points for ``boundary`` (4 for not-a-knot),
     so the table needs at least 13 rows (``4 * 3 + 1``).
+
+    Parameters
+    ----------
+    table : quatspline.tables.Table
+        The look-up table.
+    boundary : str, optional
+        End conditions of the fit whose error is estimated.
+    solver : str, optional
+        Its solver.
+    **options
+        Further keyword arguments of its fit (:class:`quatspline.QuaternionBSpline`).
+
+    Returns
+    -------
+    ErrorReport
+        ``method="estimate"``, with the observed order.
     """
     n = len(table)
     need = 4 * 3 + 1

@@ -69,7 +69,15 @@ def angle_between(a: Rotation, b: Rotation) -> np.ndarray:
 def successive_angles(rotations: Rotation) -> np.ndarray:
     """Angles in rad between neighbouring rotations, ``angle(R_i, R_{i+1})``.
 
-    Returns an array of length ``len(rotations) - 1``.
+    Parameters
+    ----------
+    rotations : Rotation
+        At least two rotations, in order.
+
+    Returns
+    -------
+    ndarray, shape (len(rotations) - 1,)
+        The angles in [0, pi].
     """
     return angle_between(rotations[:-1], rotations[1:])
 
@@ -123,6 +131,18 @@ def arc_distance_point(q, p, r) -> float:
 
     The same steps as the array version, for a handful of points where numpy
     calls would cost more than the arithmetic (a fit's swing check).
+
+    Parameters
+    ----------
+    q : sequence of float
+        The rotation, a unit quaternion ``(x, y, z, w)``.
+    p, r : sequence of float
+        The arc's ends, unit quaternions ``(x, y, z, w)``.
+
+    Returns
+    -------
+    float
+        The angle (rad) from ``q`` to the shortest arc from ``p`` to ``r``.
     """
     c = p[0] * r[0] + p[1] * r[1] + p[2] * r[2] + p[3] * r[3]
     if c < 0.0:

@@ -360,6 +360,15 @@ def write_rows(fh, header, columns) -> None:
     """Write a CSV (header, then one row per index) of float columns to a text stream.
 
     Floats use ``%.17g``, so a value read back is the same double; LF line ends.
+
+    Parameters
+    ----------
+    fh : file-like
+        A text stream open for writing.
+    header : sequence of str
+        The column names.
+    columns : sequence of array_like
+        One 1-D array of floats per column, all of one length.
     """
     fh.write(",".join(header) + "\n")
     data = np.column_stack([np.asarray(c, dtype=float) for c in columns])

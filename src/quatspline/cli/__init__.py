@@ -53,7 +53,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
+    """Run the command line ``argv`` (default ``sys.argv[1:]``); returns the exit status.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after ``quatspline``, e.g. ``["fit", "table.csv", "-o", "s.json"]``.
+
+    Returns
+    -------
+    int
+        0 on success, 1 for a ``check --tolerance`` that fails, 2 for an error.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

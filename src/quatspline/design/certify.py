@@ -83,7 +83,23 @@ def _errors(spline, source, travel: np.ndarray) -> np.ndarray:
 
 
 def error_along(spline, source, travel) -> np.ndarray:
-    """Angle error (rad) between ``spline`` and ``source`` at ``travel`` (mm)."""
+    """Angle error (rad) between ``spline`` and ``source`` at ``travel`` (mm).
+
+    Parameters
+    ----------
+    spline : callable
+        The interpolant, ``spline(travel) -> Rotation`` (e.g. a
+        :class:`~quatspline.QuaternionBSpline`).
+    source : callable
+        The exact ``source(travel) -> Rotation``.
+    travel : array_like, shape (m,)
+        Travels (mm).
+
+    Returns
+    -------
+    ndarray, shape (m,)
+        ``2 atan2(|v|, |w|)`` of the relative rotation at each travel (rad).
+    """
     return _errors(spline, source, np.asarray(travel, dtype=float).reshape(-1))
 
 

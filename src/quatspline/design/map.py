@@ -119,9 +119,16 @@ class _Source2:
 class MapCertificate:
     """The located maximum error of a map.
 
-    ``max_error`` (rad) at ``where`` = ``(travel, rack)`` (mm); ``cell_max``
-    (nt - 1, nr - 1) per cell (rad), refined where refined, else sampled;
-    ``evaluations``: pairs at which surface and source were compared.
+    Attributes
+    ----------
+    max_error : float
+        The max angle error (rad).
+    where : tuple of float
+        Its ``(travel, rack)`` (mm).
+    cell_max : ndarray, shape (nt - 1, nr - 1)
+        Max error per cell (rad), refined where refined, else sampled.
+    evaluations : int
+        Pairs at which surface and source were compared.
     """
 
     max_error: float
@@ -132,7 +139,19 @@ class MapCertificate:
 
 @dataclass(frozen=True)
 class MapCandidate:
-    """One certified grid of the search: ``nt x nr`` points, its placements and max error."""
+    """One certified grid of the search: ``nt x nr`` points, its placements and max error.
+
+    Attributes
+    ----------
+    nt, nr : int
+        Travel and rack points.
+    travel_placement, rack_placement : str
+        Placement per axis.
+    max_error : float
+        Certified max angle error (rad).
+    passed : bool
+        Whether it met the tolerance.
+    """
 
     nt: int
     nr: int
@@ -291,9 +310,26 @@ def _cells(grid, x):
 class MapDesigner:
     """Designs maps of one source on one rectangle, caching every certified grid.
 
-    Parameters as :func:`design_map` (a clamped travel end takes the source's
-    travel rates by one-sided 5-point differences); ValueError for bad ones.
     :attr:`tried` lists every :class:`MapCandidate` certified by :meth:`design`.
+
+    Parameters
+    ----------
+    source : callable
+        ``source(travel, rack) -> Rotation`` (mm, broadcast).
+    travel_range, rack_range : tuple of float
+        The rectangle (mm).
+    boundary : tuple of str, optional
+        Travel and rack end conditions, as :func:`design_map`; a clamped travel end
+        takes the source's travel rates by one-sided 5-point differences.
+    max_n : int, optional
+        Most points per axis.
+    samples : int, optional
+        Certification samples per cell and axis.
+
+    Raises
+    ------
+    ValueError
+        For bad parameters.
     """
 
     def __init__(self, source, travel_range, rack_range, boundary=("not-a-knot", "not-a-knot"),

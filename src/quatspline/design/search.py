@@ -21,12 +21,23 @@ __all__ = ["ToleranceNotMet", "smallest_n"]
 class ToleranceNotMet(ValueError):
     """The tolerance needs more points than allowed.
 
-    Attributes
+    Parameters
     ----------
-    tol, max_n : float, int
+    message : str
+        What was asked and what was reached.
+    tol : float
+        The tolerance (rad).
+    max_n : int
+        Most points allowed.
     best_error : float
         Smallest certified error reached (rad), at ``best_n`` points.
     best_n : int
+        Points of that table.
+
+    Attributes
+    ----------
+    tol, max_n, best_error, best_n
+        The parameters of the same names.
     """
 
     def __init__(self, message, tol, max_n, best_error, best_n):

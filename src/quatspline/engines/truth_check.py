@@ -107,7 +107,18 @@ def check_truth(
 
 
 def raise_on_failure(table: pd.DataFrame) -> None:
-    """Raise :class:`TruthCheckError` if any row of a truth-check table has status ``failed``."""
+    """Raise :class:`TruthCheckError` if any row of a truth-check table has status ``failed``.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Rows of :data:`TRUTH_CHECK_COLUMNS` (e.g. ``results/truth_check.csv``).
+
+    Raises
+    ------
+    TruthCheckError
+        Naming each failed geometry, its differences and tolerances.
+    """
     bad = table[table.status == "failed"]
     if bad.empty:
         return

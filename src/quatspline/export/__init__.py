@@ -36,10 +36,22 @@ __all__ = ["c_sources", "load", "to_c", "to_fmu"]
 def c_sources(spline, name: str, spin_axis=None, source: str | None = None) -> dict[str, str]:
     """``{"NAME.h": text, "NAME.c": text}`` of a curve or a map.
 
-    ``spline`` is a :class:`~quatspline.pose.PoseSpline`, a
-    :class:`~quatspline.QuaternionBSpline`, a :class:`~quatspline.pose.PoseSurface`
-    or a :class:`~quatspline.QuaternionSurface` (e.g. the result of :func:`load`);
-    ``spin_axis`` (3,) adds ``NAME_alignment``, overriding the one in the file.
+    Parameters
+    ----------
+    spline : PoseSpline, QuaternionBSpline, PoseSurface or QuaternionSurface
+        The curve or map, e.g. the result of :func:`load`.
+    name : str
+        A C identifier, the prefix of every symbol.
+    spin_axis : array_like, shape (3,), optional
+        The wheel's spin axis in the upright's frame: adds ``NAME_alignment`` (camber,
+        toe), overriding the one stored in the file by ``quatspline fit --spin-axis``.
+    source : str, optional
+        The origin named in the sources' comments (default "a spline in memory").
+
+    Returns
+    -------
+    dict of str to str
+        The header's and the source's text by file name.
     """
     name = check_name(name)
     target = spline if isinstance(spline, Curve | Surface) else prepare(spline, spin_axis, source)
@@ -52,8 +64,24 @@ def to_c(spline, directory, name: str | None = None, spin_axis=None,
          source: str | None = None) -> list[Path]:  # fmt: skip
     """Write ``DIRECTORY/NAME.h`` and ``DIRECTORY/NAME.c``; returns their paths.
 
-    ``name`` (a C identifier, the prefix of every symbol) defaults to ``table``;
-    the directory is created if needed.
+    Parameters
+    ----------
+    spline : PoseSpline, QuaternionBSpline, PoseSurface or QuaternionSurface
+        The curve or map, e.g. the result of :func:`load`.
+    directory : str or pathlib.Path
+        Where to write; created if needed.
+    name : str, optional
+        A C identifier, the prefix of every symbol (default ``table``).
+    spin_axis : array_like, shape (3,), optional
+        The wheel's spin axis in the upright's frame: adds ``NAME_alignment`` (camber,
+        toe), overriding the one stored in the file by ``quatspline fit --spin-axis``.
+    source : str, optional
+        The origin named in the sources' comments (default "a spline in memory").
+
+    Returns
+    -------
+    list of pathlib.Path
+        The two files written.
     """
     texts = c_sources(spline, name or "table", spin_axis, source)
     return write_files(Path(directory), texts)
@@ -65,6 +93,25 @@ def to_fmu(spline, path, name: str | None = None, spin_axis=None,
 
     Needs a C compiler (``cc``, else ``gcc``) and fmpy (its FMI 2 headers);
     either missing is a ValueError naming what to install.
+
+    Parameters
+    ----------
+    spline : PoseSpline, QuaternionBSpline, PoseSurface or QuaternionSurface
+        The curve or map, e.g. the result of :func:`load`.
+    path : str or pathlib.Path
+        The ``.fmu`` file to write.
+    name : str, optional
+        The model identifier, a C identifier (default: the file's stem made one).
+    spin_axis : array_like, shape (3,), optional
+        The wheel's spin axis in the upright's frame: adds ``NAME_alignment`` (camber,
+        toe), overriding the one stored in the file by ``quatspline fit --spin-axis``.
+    source : str, optional
+        The origin named in the sources' comments (default "a spline in memory").
+
+    Returns
+    -------
+    pathlib.Path
+        The FMU written.
     """
     from quatspline.export.fmu import build_fmu
 

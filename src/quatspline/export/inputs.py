@@ -62,8 +62,23 @@ class Surface:
 def load(path):
     """The pose (curve or map) in a file written by ``quatspline fit`` or a spline's ``save``.
 
-    Raises ValueError (naming the file) for a file that is no spline file, of a
-    newer format version, or corrupt; OSError when it cannot be read.
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The JSON file.
+
+    Returns
+    -------
+    PoseSpline, QuaternionBSpline, PoseSurface or QuaternionSurface
+        What the file holds.
+
+    Raises
+    ------
+    ValueError
+        Naming the file, for a file that is no spline file, of a newer format
+        version, or corrupt.
+    OSError
+        When it cannot be read.
     """
     path = Path(path)
     text = path.read_text(encoding="utf-8")

@@ -138,6 +138,12 @@ class SuspensionCorner:
     chain class driven by the lower-arm angle (:attr:`_CHAIN`), the names of
     the points that move with the upright (:attr:`_MOVING`) and the drawing
     description :attr:`LINKAGE` / :attr:`CHASSIS_POINTS`.
+
+    Parameters
+    ----------
+    geometry : Geometry
+        The corner's hardpoints (mm, vehicle frame), e.g. from
+        :func:`~quatspline.suspension.load_geometry`.
     """
 
     #: Geometry ``type:`` this class models.

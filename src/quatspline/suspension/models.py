@@ -23,6 +23,16 @@ MODEL_CLASSES = MappingProxyType({cls.MECHANISM: cls for cls in (DoubleWishbone,
 def model_for(geometry: Geometry) -> SuspensionCorner:
     """The exact model of ``geometry``: :class:`DoubleWishbone` or :class:`MacPhersonStrut`.
 
+    Parameters
+    ----------
+    geometry : Geometry
+        The corner's hardpoints; its ``mechanism`` (the file's ``type:``) picks the class.
+
+    Returns
+    -------
+    SuspensionCorner
+        The model, with ``pose``, ``state``, rates and alignment angles.
+
     Raises
     ------
     ValueError
@@ -32,5 +42,16 @@ def model_for(geometry: Geometry) -> SuspensionCorner:
 
 
 def load_model(path: str | Path) -> SuspensionCorner:
-    """:func:`model_for` of :func:`~quatspline.suspension.geometry.load_geometry` ``(path)``."""
+    """:func:`model_for` of :func:`~quatspline.suspension.geometry.load_geometry` ``(path)``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A geometry YAML file (``configs/suspension/*.yaml``).
+
+    Returns
+    -------
+    SuspensionCorner
+        :class:`DoubleWishbone` or :class:`MacPhersonStrut`, as the file's ``type:`` says.
+    """
     return model_for(load_geometry(path))

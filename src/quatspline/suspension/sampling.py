@@ -125,6 +125,15 @@ def truth_table(
 ) -> pd.DataFrame:
     """Dense exact reference: ``n_samples`` travels uniform on ``travel_range`` (mm).
 
+    Parameters
+    ----------
+    model : SuspensionCorner
+        The exact model (:class:`DoubleWishbone` or :class:`MacPhersonStrut`).
+    travel_range : tuple of float, optional
+        ``(min, max)`` travel (mm), inside the model's travel limits.
+    n_samples : int, optional
+        Samples, both ends included.
+
     Returns
     -------
     pandas.DataFrame
@@ -144,7 +153,20 @@ def truth_table(
 
 
 def uniform_travel(n: int, travel_range=(-80.0, 80.0)) -> np.ndarray:
-    """``n`` uniformly spaced travels (mm) including both ends of ``travel_range``."""
+    """``n`` uniformly spaced travels (mm) including both ends of ``travel_range``.
+
+    Parameters
+    ----------
+    n : int
+        Number of travels (at least 2).
+    travel_range : tuple of float, optional
+        ``(min, max)`` travel (mm).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The travels (mm).
+    """
     lo, hi = _check_range(None, travel_range)
     return np.linspace(lo, hi, _check_count(n, "n"))
 
@@ -267,6 +289,13 @@ def equal_angle_step(t, phi, axes, omega_body):
 
 def datapoints_table(model: DoubleWishbone, travel) -> pd.DataFrame:
     """Look-up table at strictly increasing ``travel`` values (mm).
+
+    Parameters
+    ----------
+    model : SuspensionCorner
+        The exact model (:class:`DoubleWishbone` or :class:`MacPhersonStrut`).
+    travel : array_like, shape (n,)
+        Strictly increasing travels (mm), at least 2.
 
     Returns
     -------
