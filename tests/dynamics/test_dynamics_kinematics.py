@@ -88,3 +88,22 @@ def test_outside_the_range_is_an_error():
         exact("hmmwv_front")(1e4)
     with pytest.raises(ValueError):
         table("hmmwv_front")(150.0)
+
+
+@pytest.mark.parametrize("boundary", ["paper", "clamped"])
+def test_table_from_the_model(boundary):
+    # Clamped: the exact end rates are the curve's (the end condition, to the
+    # solver's tolerance 1e-14 and rounding); inside, the 33-point table is
+    # close to the exact kinematics (the interpolation error, < 1e-5 rad/mm).
+    src = exact("bmw_e90_front")
+    from quatspline.dynamics import TableKinematics
+
+    tab = TableKinematics.from_model(src.model, np.linspace(-80.0, 80.0, 33), boundary)
+    assert tab.name == f"table:{boundary}-n33" and tab.travel_limits == (-80.0, 80.0)
+    if boundary == "clamped":
+        for s in (-80.0, 80.0):
+            assert _rel(tab(s).omega, src(s).omega) < 1e-12
+            assert _rel(tab(s).velocity, src(s).velocity) < 1e-12
+    for s in (-61.3, 7.7, 55.5):
+        assert np.max(np.abs(np.subtract(tab(s).omega, src(s).omega))) < 1e-5
+        assert np.max(np.abs(np.subtract(tab(s).wheel_centre, src(s).wheel_centre))) < 1e-3

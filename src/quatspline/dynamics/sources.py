@@ -19,6 +19,8 @@ velocity per mm ``w`` (``dR/ds = R [w]x``, rad/mm) and ``w'`` (rad/mm^2).
 
 from __future__ import annotations
 
+import numpy as np
+
 from quatspline.suspension.point_chain import PointJet, PointKinematics
 
 __all__ = ["ExactKinematics", "PointJet", "ReferenceKinematics", "TableKinematics"]
@@ -91,6 +93,28 @@ class TableKinematics:
         self.name = f"table:{name}"
         t = pose.times
         self.travel_limits = (float(t[0]), float(t[-1]))
+
+    @classmethod
+    def from_model(cls, model, travel, boundary: str = "paper", name: str | None = None):
+        """A table of ``model``'s exact poses at ``travel`` (mm, increasing), fitted.
+
+        ``boundary`` as :class:`~quatspline.pose.PoseSpline`; ``clamped`` takes
+        the exact body rates and wheel-centre velocities at the ends. Name
+        default ``"{boundary}-n{len(travel)}"``.
+        """
+        from quatspline.pose import PoseSpline
+
+        t = np.asarray(travel, dtype=float)
+        st = model.state(t)
+        extra = {}
+        if boundary == "clamped":
+            extra = dict(
+                start_rate=st.omega_body[0], end_rate=st.omega_body[-1],
+                start_velocity=st.wheel_center_velocity[0],
+                end_velocity=st.wheel_center_velocity[-1],
+            )  # fmt: skip
+        pose = PoseSpline(t, st.rotation, st.wheel_center, boundary=boundary, **extra)
+        return cls(pose, name or f"{boundary}-n{t.size}")
 
     def __call__(self, travel: float) -> PointJet:
         """The jet at ``travel`` (mm)."""
