@@ -30,6 +30,13 @@ extensions = [
     "config_keys",
 ]
 
+# No "smart" dashes and quotes: option names such as --truth in the command's texts stay
+# as typed.
+smartquotes = False
+# Literal blocks without a language (the command's examples, formulas in docstrings) as
+# plain text; Markdown code fences name theirs.
+highlight_language = "text"
+
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"
 # docs/readme/claims.md is included by reproduction.md (the pipeline's `readme` rule writes
@@ -45,6 +52,9 @@ autosummary_generate = True
 autosummary_imported_members = True
 autodoc_default_options = {"member-order": "bysource"}
 autodoc_typehints = "none"
+# The page tables of contents name members without their class ("save()", not
+# "QuaternionBSpline.save()"): the right sidebar stays narrow.
+toc_object_entries_show_parents = "hide"
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = True
@@ -62,11 +72,13 @@ numpydoc_xref_aliases = {
     "array_like": "array_like", "array-like": "array_like", "sequence": "sequence",
     "iterable": "iterable", "generator": "generator", "scalar": "scalar",
     "bool": "bool", "boolean": "bool", "callable": "callable", "None": "None",
+    "True": "True", "False": "False", "float": "float", "int": "int", "str": "str",
+    "string": "str", "list": "list", "dict": "dict", "tuple": "tuple",
 }
 numpydoc_xref_ignore = {
     "optional", "or", "of", "shape", "default", "array_like", "array-like", "n", "m", "k",
     "sequence", "callable", "mapping", "path-like", "file-like", "iterable", "None", "generator",
-    "scalar",
+    "scalar", "True", "False",
 }
 
 # Every reference to a quatspline name must resolve; numpydoc's type phrases and the names

@@ -20,7 +20,7 @@ def rest(text):
     text = re.sub(r"([*|\\])", r"\\\1", text)
     text = re.sub(r"`([^`]+)`", r"``\1``", text)
     text = re.sub(r"(\w)_(?=[\s,.;:)]|$)", r"\1\\_", text)
-    return re.sub(r"^(Examples?):\s*$", r"\1::", text, flags=re.M)
+    return re.sub(r"^(Examples?):[ \t]*\n", r"\1::\n\n", text, flags=re.M)
 
 
 def _convert(p):

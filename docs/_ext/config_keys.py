@@ -2,7 +2,8 @@
 
 Every key of the JSON schema (``workflow/schemas/config.schema.yaml``; nested keys dotted,
 items of a list of objects as ``key[].name``) with what the schema allows, whether it is
-required, its value in the default config (``configs/config.yaml``) and its description:
+required, its value in the default config (``configs/config.yaml``; for a mapping, its
+keys' rows have them) and its description:
 the schema's, else the comment on the key's line in the default config. Both paths are
 relative to the documentation's source folder; the page is rebuilt when either changes.
 """
@@ -11,6 +12,7 @@ import re
 from pathlib import Path
 
 import yaml
+from docutils import nodes
 from docutils.parsers.rst import directives
 from sphinx.util.docutils import SphinxDirective
 
@@ -20,10 +22,39 @@ def _literal(text):
 
 
 def _inline(text):
-    """Schema prose as reST: its backticked words as literals, nothing else interpreted."""
+    """Schema prose in the cells' markup: its backticked words as literals."""
     text = " ".join(str(text).split())
-    text = re.sub(r"([*|_\\])", r"\\\1", text)
     return re.sub(r"`([^`]+)`", r"``\1``", text)
+
+
+def _cell(text):
+    """A table cell of ``text``: ````literal```` parts as literals, the rest as text."""
+    para = nodes.paragraph()
+    for k, part in enumerate(re.split(r"``(.+?)``", text)):
+        if part:
+            para += nodes.literal(part, part) if k % 2 else nodes.Text(part)
+    entry = nodes.entry()
+    entry += para
+    return entry
+
+
+def _table(header, rows, widths, classes):
+    """A docutils table (what ``list-table`` builds), whatever the page's parser."""
+    table = nodes.table(classes=["colwidths-given", *classes])
+    group = nodes.tgroup(cols=len(header))
+    table += group
+    for w in widths:
+        group += nodes.colspec(colwidth=w)
+    head, body = nodes.thead(), nodes.tbody()
+    group += head
+    group += body
+    for target, cells in ((head, [header]), (body, rows)):
+        for cells_of_row in cells:
+            row = nodes.row()
+            for text in cells_of_row:
+                row += _cell(text)
+            target += row
+    return table
 
 
 def allowed(spec):
@@ -42,6 +73,9 @@ def allowed(spec):
         elif spec.get("minItems"):
             n = f"≥ {spec['minItems']} "
         sub = allowed(items) if items else "values"
+        for word in ("number", "integer", "string"):  # plural after "list of"
+            if sub.startswith(word):
+                sub = word + "s" + sub[len(word):]
         if items.get("type") == "object":
             sub = "objects (keys below)"
         return f"list of {n}{sub}".replace("list of list of", "list of lists of")
@@ -84,19 +118,29 @@ def default_of(config, dotted):
 
 
 def comments(lines):
-    """{dotted key: the trailing comment on its line} of a YAML file in block style."""
-    out, stack = {}, []
+    """{dotted key: its comment} of a YAML file in block style.
+
+    A key's comment is the one on its line, else the comment lines right above it (no
+    blank line between).
+    """
+    out, stack, above = {}, [], []
     for line in lines:
+        if re.match(r"^\s*#", line):
+            above.append(line.strip().lstrip("#").strip())
+            continue
         m = re.match(r"^(\s*)([A-Za-z0-9_-]+):(.*)$", line)
         if not m:
+            above = []
             continue
         indent = len(m.group(1))
         while stack and stack[-1][0] >= indent:
             stack.pop()
         stack.append((indent, m.group(2)))
         comment = re.search(r"\s#\s*(.*)$", m.group(3))
-        if comment:
-            out[".".join(k for _, k in stack)] = comment.group(1).strip()
+        text = comment.group(1).strip() if comment else " ".join(above)
+        if text:
+            out[".".join(k for _, k in stack)] = text
+        above = []
     return out
 
 
@@ -123,18 +167,18 @@ class ConfigKeys(SphinxDirective):
         schema = yaml.safe_load(schema_path.read_text(encoding="utf-8"))
         text = config_path.read_text(encoding="utf-8")
         config, notes = yaml.safe_load(text), comments(text.splitlines())
-        rows = [".. list-table::", "   :header-rows: 1", "   :widths: 18 30 22 30",
-                "   :class: config-keys", "", "   * - key", "     - allowed",
-                "     - default", "     - meaning"]
+        rows = []
         for name, node, req in walk(schema, required=schema.get("required", ())):
             meaning = node.get("description") or notes.get(name.replace("[]", ""), "")
-            rows += [
-                f"   * - {_literal(name)}" + (" (required)" if req else ""),
-                f"     - {allowed(node) or '-'}",
-                f"     - {_value(default_of(config, name)) or '-'}",
-                f"     - {_inline(meaning) or '-'}",
-            ]
-        return self.parse_text_to_nodes("\n".join(rows))
+            default = None if node.get("type") == "object" else default_of(config, name)
+            shown = f"; default {_value(default)}" if default is not None else ""
+            rows.append([
+                _literal(name) + (" (required)" if req else ""),
+                (allowed(node) or "-") + shown,
+                _inline(meaning) or "-",
+            ])
+        header = ["key", "allowed; value in the default config", "meaning"]
+        return [_table(header, rows, [26, 37, 37], ["config-keys"])]
 
 
 def setup(app):

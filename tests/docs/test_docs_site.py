@@ -195,7 +195,11 @@ def test_the_config_keys_are_every_key_of_the_schema(site):
     import yaml
 
     html, *_ = site
-    text = _text(html / "guide" / "pipeline.html")
+    page = (html / "guide" / "pipeline.html").read_text(encoding="utf-8")
+    table = re.search(r'<table class="[^"]*config-keys[^"]*">(.*?)</table>', page, re.S)
+    assert table, "no config-keys table on guide/pipeline"
+    text = re.sub(r"<[^>]+>", " ", table.group(1))
+    assert text.count("<tr") == 0 and table.group(1).count("<tr") > 60
     schema = yaml.safe_load((REPO / "workflow/schemas/config.schema.yaml").read_text())
     for key, spec in schema["properties"].items():
         assert key in text, key
