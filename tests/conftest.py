@@ -24,3 +24,45 @@ def rounds(request):
     test that runs the rule for real asks for 1 (it checks the table, not the timings).
     """
     return max(1, min(PEDANTIC_ROUNDS, int(request.config.getoption("benchmark_min_rounds"))))
+
+
+# The suite runs on every core (``-n auto --dist loadgroup`` in pyproject.toml). Tests that
+# share an expensive session fixture go to one worker, so that the fixture is built once,
+# and the README's commands to one worker in their order (a command may use the outputs of
+# the ones before it).
+SHARED_SESSION_FIXTURES = {
+    "small_run": "small_run",  # the workflow on the small grid (~60 s)
+    # tests/export: the fitted tables, the exported C compiled and the FMUs built once
+    "tables": "export",
+    "map_file": "export",
+    "exported": "export",
+    "fmus": "export",
+}
+
+
+IN_ORDER_MODULES = {"test_readme.py": "readme"}
+
+
+def pytest_collection_modifyitems(config, items):
+    """Put the tests of one shared session fixture, or of one in-order module, in one group."""
+    for item in items:
+        groups = {IN_ORDER_MODULES[item.path.name]} if item.path.name in IN_ORDER_MODULES else set()
+        groups |= {
+            group
+            for fixture, group in SHARED_SESSION_FIXTURES.items()
+            if fixture in getattr(item, "fixturenames", ())
+        }
+        if len(groups) > 1:
+            raise pytest.UsageError(f"{item.nodeid} uses fixtures of two xdist groups {groups}")
+        if groups:
+            item.add_marker(pytest.mark.xdist_group(groups.pop()))
+
+
+def pytest_xdist_auto_num_workers(config):
+    """No workers when benchmarks run (``--benchmark-only``, ``--benchmark-enable``).
+
+    pytest-benchmark times nothing under xdist, and timings want the machine to themselves.
+    """
+    if config.getoption("benchmark_only", False) or config.getoption("benchmark_enable", False):
+        return 0
+    return None
