@@ -28,6 +28,8 @@ __all__ = [
     "design",
     "design_figures",
     "design_recording",
+    "dynamics",
+    "dynamics_summary",
     "environment",
     "fit_case",
     "geometry_comparison",
@@ -373,6 +375,7 @@ def report(
     truth_check_csv=None,
     design_csvs=(),
     maps_csv=None,
+    dynamics_csv=None,
 ):
     """Claims verdicts (``out_claims_csv``) and ``results/report.md``.
 
@@ -382,7 +385,8 @@ def report(
     ``truth_check_csv`` (``results/truth_check.csv``) adds the "truth vs
     engine" section.
     ``design_csvs`` are the design study's ``results/design/{geometry}.csv``;
-    ``maps_csv`` (``results/maps/summary.csv``) adds the steered corners' section.
+    ``maps_csv`` (``results/maps/summary.csv``) adds the steered corners' section,
+    ``dynamics_csv`` (``results/dynamics/summary.csv``) "What the table buys".
     """
     import yaml
 
@@ -453,6 +457,10 @@ def report(
         geometry = (config["paper_geometry"] if config["paper_geometry"] in set(maps.geometry)
                     else maps.geometry.iloc[0])  # fmt: skip
         extra["Steered corners (2-D maps)"] = maps_section(maps, geometry)
+    if dynamics_csv is not None:
+        from quatspline.study.report.dynamics import DYNAMICS_TITLE, dynamics_section
+
+        extra[DYNAMICS_TITLE] = dynamics_section(pd.read_csv(dynamics_csv))
     with open(environment_json, encoding="utf-8") as fh:
         env = json.load(fh)
     write_report(out_md, verdicts, summary, config, env, extra, overrides)
@@ -779,3 +787,49 @@ def map_design_figure(design_csvs, stem):
     from quatspline.study.figures.maps import figure_map_design
 
     figure_map_design(pd.concat([pd.read_csv(p) for p in design_csvs], ignore_index=True), stem)
+
+
+def dynamics(parameters_yaml, geometry, road, dynamics_cfg, travel_range, rtol, series_csv,
+             summary_csv, design_tables_csv=None):  # fmt: skip
+    """One (geometry, road) of the dynamics study: its time series and summary rows.
+
+    ``dynamics_cfg`` is the config's ``dynamics`` block; ``travel_range`` and
+    ``rtol`` (``constant_angle_rtol``) place the constant-angle tables;
+    ``design_tables_csv`` is ``results/design/{geometry}_tables.csv`` where a
+    table takes a design's travels.
+    """
+    from quatspline.dynamics import load_parameters
+    from quatspline.study.studies.dynamics import build_tables, dynamics_case
+
+    model = load_parameters(parameters_yaml).model()
+    tables = build_tables(model, dynamics_cfg["tables"], travel_range, rtol, design_tables_csv)
+    series, summary = dynamics_case(
+        parameters_yaml, geometry, road, dynamics_cfg["durations_s"][road],
+        dynamics_cfg["dt_s"][road], tables, dynamics_cfg["exudyn_arm_mass_ratios"],
+        dynamics_cfg["exudyn_dt_s"],
+    )  # fmt: skip
+    write_csv(series, series_csv)
+    write_csv(summary, summary_csv)
+
+
+def dynamics_summary(case_summaries, series_csvs, cases, out_csv, speedup_csv, figure_dir):
+    """``results/dynamics/summary.csv``, the report's speed-up table and the figures.
+
+    ``cases`` lists ``(geometry, road)`` of ``series_csvs`` (same order):
+    figures ``response_{geometry}_{road}``, ``error_{geometry}_{road}`` and
+    ``cost`` in ``figure_dir``.
+    """
+    from quatspline.study.figures.dynamics import figure_cost, figure_errors, figure_response
+    from quatspline.study.studies.dynamics import SUMMARY_COLUMNS, speedup_table
+
+    df = pd.concat([pd.read_csv(p) for p in case_summaries], ignore_index=True)
+    df = df.reindex(columns=SUMMARY_COLUMNS)
+    write_csv(df, out_csv)
+    write_csv(speedup_table(df), speedup_csv)
+    figure_dir = Path(figure_dir)
+    for (geometry, road), path in zip(cases, series_csvs, strict=True):
+        series = pd.read_csv(path)
+        title = f"{geometry}, road {road}"
+        figure_response(series, figure_dir / f"response_{geometry}_{road}", title)
+        figure_errors(series, figure_dir / f"error_{geometry}_{road}", title)
+    figure_cost(df, figure_dir / "cost")
