@@ -12,6 +12,7 @@ screenshotted (kept in pytest's temporary directory) and must show text.
 
 import dataclasses
 import importlib
+import importlib.util
 import inspect
 import os
 import re
@@ -26,6 +27,10 @@ import pytest
 
 for _mod in ("sphinx", "numpydoc", "myst_parser", "pydata_sphinx_theme", "sphinxarg"):
     pytest.importorskip(_mod, reason="the docs extra is not installed (pip install -e '.[docs]')")
+
+# One build for the module: with pytest-xdist (--dist loadgroup) its tests share a worker, so
+# two builds never write docs/api/generated at once.
+pytestmark = [pytest.mark.xdist_group("docs")] if importlib.util.find_spec("xdist") else []
 
 REPO = Path(__file__).resolve().parents[2]
 DOCS = REPO / "docs"
