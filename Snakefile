@@ -48,6 +48,7 @@ include: "workflow/rules/report.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/maps.smk"
+include: "workflow/rules/dynamics.smk"
 
 
 if not RUN:  # the README's copies come from the full grid only

@@ -100,3 +100,26 @@ tables:
   - name: sedan_rig
     csv: configs/tables/sedan_rig.csv
     truth: configs/tables/sedan_rig_truth.csv
+# What the table buys (issue #25): a corner's dynamics (quatspline.dynamics, one DOF, the
+# wheel travel; parameters in `parameter_dir`/{geometry}.yaml) driven by the exact
+# kinematics, by each table and, as the reduction's check, Exudyn's full multibody corner
+# with light arms. One job per (geometry, road): results/dynamics/{geometry}/{road}.csv (the
+# time series) and results/dynamics/summary.csv (errors against exact, wall time per
+# simulated second side by side in one process); figures in results/figures/dynamics/.
+# Every reduced run is repeated at dt/2: the tables' effect must move < 1 % (the note).
+# Every geometry with a parameter file: configs/runs/dynamics-full.yaml.
+dynamics:
+  # geometries: each one of `geometries`; default: those with a parameter file in
+  # parameter_dir (hmmwv_front, bmw_e90_front: one double wishbone and the strut); [] = none
+  parameter_dir: configs/dynamics
+  roads: [bump, sweep]       # quatspline.dynamics.ROADS: the 50 mm half-sine bump, the 1-20 Hz sweep
+  durations_s: {bump: 0.2, sweep: 1.0}       # run length per road
+  dt_s: {bump: 2.0e-4, sweep: 4.0e-4}        # RK4 step per road (the bump's kinks need the finer)
+  # Tables: the exact poses at the table's travels (over `travel_range`), fitted. `points`:
+  # constant-angle (n points, the paper's placement) or design (the design study's table
+  # at design.figure_tol of `strategy` and `boundary`, results/design/{geometry}_tables.csv).
+  tables:
+    - {name: paper-n33, points: constant-angle, n: 33, boundary: paper}
+    - {name: design-1e-7, points: design, strategy: equidistributed, boundary: clamped}
+  exudyn_arm_mass_ratios: [0.01, 0.001]      # arm mass / corner mass; [] = no Exudyn run
+  exudyn_dt_s: 2.0e-4                        # generalized-alpha step (divides every dt_s)

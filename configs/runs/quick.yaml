@@ -23,3 +23,5 @@ maps:         # one small grid on a coarse truth (the full grid: configs/config.
   boundaries: [[not-a-knot, not-a-knot], [paper, paper]]
   peers: [bilinear-slerp, bicubic-quat, bicubic-rotvec, nested-rotationspline]
   tolerances: []
+dynamics:     # none: the default grid runs it (~30 s on 2 cores), configs/runs/dynamics-full.yaml all
+  geometries: []

@@ -21,3 +21,5 @@ maps:         # one small grid on a coarse truth (the full grid: configs/config.
   boundaries: [[not-a-knot, not-a-knot], [paper, paper]]
   peers: [bilinear-slerp, bicubic-quat, bicubic-rotvec, nested-rotationspline]
   tolerances: []
+dynamics:     # none (tests/workflow/test_dynamics_pipeline.py runs a tiny one)
+  geometries: []

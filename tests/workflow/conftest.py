@@ -56,6 +56,12 @@ SMALL = dict(
         "peers": ["bilinear-slerp", "bicubic-quat", "bicubic-rotvec", "nested-rotationspline"],
         "tolerances": [],
     },
+    # No dynamics study: its wall times (the cost figure, the report's speed-ups) would break
+    # the byte-identity of two runs; tests/workflow/test_dynamics_pipeline.py runs a tiny one.
+    dynamics={
+        **yaml.safe_load((REPO / "configs" / "config.yaml").read_text())["dynamics"],
+        "geometries": [],
+    },
 )
 
 

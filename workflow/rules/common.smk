@@ -34,8 +34,26 @@ MAP_TABLES = ["summary", "errors", "nodes", "diagnostics", "toe"]
 MAP_FIGURE_GRID = MAP_GRIDS[len(MAP_GRIDS) // 2] if MAP_GRIDS else None  # the middle grid
 
 
+# What the table buys (workflow/rules/dynamics.smk), when the config has a `dynamics:` block.
+DYNAMICS = config.get("dynamics") or {}
+DYNAMICS_DIR = DYNAMICS.get("parameter_dir", "configs/dynamics")
+DYNAMICS_CASES = [[g, r] for g in DYNAMICS.get("geometries", []) for r in DYNAMICS.get("roads", [])]
+DYNAMICS_DESIGN = any(t["points"] == "design" for t in DYNAMICS.get("tables", []))
+DYNAMICS_FIGURES = [f"{k}_{g}_{r}" for g, r in DYNAMICS_CASES for k in ("response", "error")] + (
+    ["cost"] if DYNAMICS_CASES else []
+)
+DYNAMICS_OUTPUTS = (
+    [f"{RESULTS}/dynamics/{g}/{r}{s}.csv" for g, r in DYNAMICS_CASES for s in ("", "_summary")]
+    + [f"{RESULTS}/dynamics/{t}.csv" for t in ("summary", "speedup")]
+    + [f"{RESULTS}/figures/dynamics/{k}.{e}" for k in DYNAMICS_FIGURES for e in FIGURE_FILES]
+    if DYNAMICS_CASES
+    else []
+)
+
+
 wildcard_constraints:
     geometry="|".join(GEOMETRIES),
+    road="bump|sweep",
     grid=r"\d+x\d+",
     n=r"\d+",
     sampling="constant-angle|uniform",
@@ -108,6 +126,7 @@ def all_outputs():
     out += DESIGN_OUTPUTS
     out += table_outputs()
     out += MAP_OUTPUTS
+    out += DYNAMICS_OUTPUTS
     return out + [f"{RESULTS}/benchmarks/rules.csv"]
 
 
@@ -163,6 +182,8 @@ REPORT_TABLES = {
     "convergence_orders": "Convergence orders",
     "robustness": "Solver robustness, per case",
 }
+if DYNAMICS_CASES:
+    REPORT_TABLES["dynamics/speedup"] = "What the table buys: trajectory errors and speed-ups"
 # The landing page's headline figures (RESULTS/figures/), captions from workflow/report/.
 HEADLINE_FIGURES = ["fig3_error", "fig4_error_zoom", "peers", "geometries"] + (
     ["design_points_vs_tolerance"] if config.get("design") else []

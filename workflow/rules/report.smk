@@ -42,6 +42,7 @@ rule report:
         design=[f"{RESULTS}/design/{g}.csv" for g in GEOMETRIES] if config.get("design") else [],
         tables=[f"{RESULTS}/tables.csv"] if TABLES else [],
         maps=[f"{RESULTS}/maps/summary.csv"] if MAP_GEOMETRIES else [],
+        dynamics=[f"{RESULTS}/dynamics/summary.csv"] if DYNAMICS_CASES else [],
         code=step_code("report"),
     output:
         report=report(f"{RESULTS}/report.md", category="Tables", caption="../report/report.rst",

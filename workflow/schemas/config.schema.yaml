@@ -231,6 +231,70 @@ properties:
         items: {type: number, exclusiveMinimum: 0}
     required: [travel_range, rack_range, truth_grid, grids, placements, boundaries, peers,
                tolerances]
+  dynamics:
+    type: object
+    additionalProperties: false
+    description: >
+      what the table buys: a corner's dynamics (quatspline.dynamics) driven by the exact
+      kinematics, by tables and Exudyn's full multibody corner
+    properties:
+      geometries:
+        type: array
+        uniqueItems: true
+        description: >
+          geometries of the dynamics study, each one of `geometries` (default: those with a
+          parameter file; [] = no dynamics study)
+        items: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
+      parameter_dir:
+        type: string
+        description: folder of the corners' parameter files, {geometry}.yaml (quatspline.dynamics)
+      roads:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        description: road inputs (quatspline.dynamics.ROADS), one job per geometry and road
+        items: {enum: [bump, sweep]}
+      durations_s:
+        type: object
+        additionalProperties: false
+        description: run length per road, s
+        properties:
+          bump: {type: number, exclusiveMinimum: 0}
+          sweep: {type: number, exclusiveMinimum: 0}
+      dt_s:
+        type: object
+        additionalProperties: false
+        description: fixed RK4 step per road, s (every run is repeated at dt/2, the halving check)
+        properties:
+          bump: {type: number, exclusiveMinimum: 0}
+          sweep: {type: number, exclusiveMinimum: 0}
+      tables:
+        type: array
+        minItems: 1
+        description: >
+          the tables (kinematics table:NAME): the exact poses at constant-angle travels (n) or
+          at a design study's table (strategy, boundary at design.figure_tol), fitted
+        items:
+          type: object
+          additionalProperties: false
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9_.-]+$"}
+            points: {enum: [constant-angle, design]}
+            n: {type: integer, minimum: 4}
+            strategy: {enum: [uniform, constant-angle, end-refined, equidistributed, adaptive]}
+            boundary: {enum: [paper, natural, clamped, not-a-knot]}
+          required: [name, points, boundary]
+      exudyn_arm_mass_ratios:
+        type: array
+        uniqueItems: true
+        description: Exudyn's arm mass over the corner's mass per run ([] = no Exudyn run)
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+      exudyn_dt_s:
+        type: number
+        exclusiveMinimum: 0
+        description: Exudyn's generalized-alpha step, s (must divide every dt_s)
+    required: [parameter_dir, roads, durations_s, dt_s, tables, exudyn_arm_mass_ratios,
+               exudyn_dt_s]
   claims: {type: string}
   truth_check:
     type: object

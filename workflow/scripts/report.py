@@ -51,4 +51,5 @@ with job_log(sm.log[0]):
         truth_check_csv=sm.input.truth_check,
         design_csvs=list(sm.input.design),
         maps_csv=sm.input.maps[0] if sm.input.maps else None,
+        dynamics_csv=sm.input.dynamics[0] if sm.input.dynamics else None,
     )

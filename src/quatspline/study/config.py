@@ -28,7 +28,7 @@ __all__ = [
 # Folders of results/ that a `run` name (results/{run}/) must not shadow.
 RESERVED_RUN_NAMES = frozenset(
     {"truth", "datapoints", "fits", "figures", "rerun", "benchmarks", "design", "tables", "report",
-     "maps"}
+     "maps", "dynamics"}
 )
 
 
@@ -143,11 +143,17 @@ def apply_defaults(config: dict) -> None:
     ``paper_geometry`` defaults to the first of ``geometries`` and
     ``convergence.geometry`` to ``paper_geometry``, so ``--config
     geometries=[sedan]`` alone runs the study on one geometry;
-    ``compiled_solves`` to false; ``maps.geometries`` to ``geometries``.
+    ``compiled_solves`` to false; ``maps.geometries`` to ``geometries``;
+    ``dynamics.geometries`` to those of ``geometries`` with a parameter file in
+    ``dynamics.parameter_dir``.
     """
     config.setdefault("paper_geometry", config["geometries"][0])
     if config.get("maps"):
         config["maps"].setdefault("geometries", list(config["geometries"]))
+    dyn = config.get("dynamics")
+    if dyn and "geometries" not in dyn:
+        folder = Path(dyn["parameter_dir"])
+        dyn["geometries"] = [g for g in config["geometries"] if (folder / f"{g}.yaml").is_file()]
     config["convergence"].setdefault("geometry", config["paper_geometry"])
     config.setdefault("compiled_solves", False)
 
@@ -293,6 +299,75 @@ def check_config(config: dict, base: str | Path = ".") -> None:
         )
     check_tables(config, base)
     check_maps(config, base)
+    check_dynamics(config, base)
+
+
+def check_dynamics(config: dict, base: str | Path = ".") -> None:
+    """Raise ValueError naming the key if the ``dynamics`` block cannot run.
+
+    Checks: every geometry is one of ``geometries`` and has a parameter file
+    that loads; every road has a duration and a step of at least one step;
+    Exudyn's step divides every road's; table names are unique, a
+    constant-angle table has ``n`` and a design table a ``strategy`` of the
+    design study's grid (with its boundary, not skipped).
+    """
+    from quatspline.dynamics import load_parameters
+
+    dyn = config.get("dynamics")
+    if not dyn:
+        return
+    for name in dyn["geometries"]:
+        if name not in config["geometries"]:
+            raise ValueError(
+                f"config key 'dynamics.geometries': {name!r} is not one of 'geometries' "
+                f"{config['geometries']}"
+            )
+        path = Path(base) / dyn["parameter_dir"] / f"{name}.yaml"
+        if not path.is_file():
+            raise ValueError(
+                f"config key 'dynamics.geometries': {name!r} has no parameter file {path}"
+            )
+        try:
+            load_parameters(path)
+        except ValueError as exc:
+            raise ValueError(f"config key 'dynamics.geometries': {path}: {exc}") from None
+    for road in dyn["roads"]:
+        for key in ("durations_s", "dt_s"):
+            if road not in dyn[key]:
+                raise ValueError(f"config key 'dynamics.{key}': no value for road {road!r}")
+        dt = dyn["dt_s"][road]
+        if dyn["durations_s"][road] < dt:
+            raise ValueError(
+                f"config key 'dynamics.durations_s': road {road!r} runs "
+                f"{dyn['durations_s'][road]} s, less than one step of {dt} s"
+            )
+        ratio = dt / dyn["exudyn_dt_s"]
+        if dyn["exudyn_arm_mass_ratios"] and abs(ratio - round(ratio)) > 1e-9 * ratio:
+            raise ValueError(
+                f"config key 'dynamics.exudyn_dt_s': {dyn['exudyn_dt_s']} s does not divide "
+                f"road {road!r}'s step {dt} s"
+            )
+    names = [t["name"] for t in dyn["tables"]]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ValueError(f"config key 'dynamics.tables': name {dup[0]!r} appears more than once")
+    design = config.get("design") or {}
+    for k, t in enumerate(dyn["tables"]):
+        key = f"config key 'dynamics.tables[{k}]' ({t['name']})"
+        if t["points"] == "constant-angle" and "n" not in t:
+            raise ValueError(f"{key}: points 'constant-angle' needs n")
+        if t["points"] != "design":
+            continue
+        pair = (t.get("strategy"), t["boundary"])
+        if pair[0] is None:
+            raise ValueError(f"{key}: points 'design' needs a strategy")
+        if (not design or pair[0] not in design["strategies"]
+                or pair[1] not in design["boundaries"]
+                or list(pair) in [list(p) for p in design["skip"]]):  # fmt: skip
+            raise ValueError(
+                f"{key}: the design study (config key 'design') has no {pair[0]} table with "
+                f"boundary {pair[1]!r}"
+            )
 
 
 def check_maps(config: dict, base: str | Path = ".") -> None:

@@ -1,0 +1,24 @@
+# What the table buys on every geometry with a corner parameter file (configs/dynamics/),
+# the roads' whole suggested runs (the bump 0.4 s, its settling included; the sweep 1 s) and
+# more tables: the paper's method at n = 33 and 98, and two designs at design.figure_tol
+# (1e-7 rad). An overlay: only these keys replace configs/config.yaml's (nested keys merge;
+# the `tables` list is replaced whole). About 4 minutes on 2 cores (the two geometries'
+# design jobs for the designed tables' travels, then the four cases):
+#   snakemake --cores 2 results/dynamics-full/dynamics/summary.csv \
+#       --configfile configs/runs/dynamics-full.yaml
+# sedan and generic have no parameter file: Chrono's sedan and generic double wishbones
+# publish arm and upright masses and a spring on the lower arm, but no vehicle mass, static
+# wheel load or tyre; until one is sourced they are left out rather than invented.
+run: dynamics-full
+dynamics:
+  geometries: [hmmwv_front, bmw_e90_front]
+  roads: [bump, sweep]
+  durations_s: {bump: 0.4, sweep: 1.0}
+  dt_s: {bump: 2.0e-4, sweep: 4.0e-4}
+  tables:
+    - {name: paper-n33, points: constant-angle, n: 33, boundary: paper}
+    - {name: paper-n98, points: constant-angle, n: 98, boundary: paper}
+    - {name: design-1e-7, points: design, strategy: equidistributed, boundary: clamped}
+    - {name: design-1e-7-end-refined, points: design, strategy: end-refined, boundary: paper}
+  exudyn_arm_mass_ratios: [0.01, 0.001]
+  exudyn_dt_s: 2.0e-4
