@@ -28,6 +28,7 @@ extensions = [
     "sphinxarg.ext",
     "external_links",
     "config_keys",
+    "constant_docs",
 ]
 
 # No "smart" dashes and quotes: option names such as --truth in the command's texts stay

@@ -49,8 +49,11 @@ __all__ = [
     "PoseSurface",
 ]  # fmt: skip
 
+#: The ``format`` of a pose spline's file (orientation with the wheel-centre cubic).
 POSE_FORMAT = "quatspline-pose"
+#: The file format's version; a newer file is refused, naming both versions.
 POSE_VERSION = 1
+#: The ``format`` of a pose map's file (travel x rack, with the wheel-centre bicubic).
 POSE_SURFACE_FORMAT = "quatspline-pose-surface"
 #: The CubicSpline end condition of the position for each orientation boundary.
 POSITION_BC = {

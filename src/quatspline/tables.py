@@ -51,9 +51,12 @@ __all__ = [
     "write_rows",
 ]
 
+#: Default quaternion columns, scalar-last.
 QUATERNION_COLUMNS = ("qx", "qy", "qz", "qw")
+#: Rotation-matrix columns, ``r11`` to ``r33`` (``rij``: row i, column j).
 MATRIX_COLUMNS = tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
 EULER_COLUMNS = ("euler_1", "euler_2", "euler_3")
+#: Wheel-centre columns (mm).
 WHEEL_CENTRE_COLUMNS = ("wc_x", "wc_y", "wc_z")
 BODY_RATE_COLUMNS = ("wx_body", "wy_body", "wz_body")
 WHEEL_CENTRE_RATE_COLUMNS = ("wc_vx", "wc_vy", "wc_vz")

@@ -170,7 +170,13 @@ def test_api_entry_has_summary_and_parameters(entry):
     module, name = entry
     obj = getattr(importlib.import_module(module), name)
     if not (inspect.isclass(obj) or inspect.isfunction(obj)):
-        return  # a constant: its summary is its #: comment, checked by the build
+        # a constant: its summary is the #: comment where it is defined (not its type's doc)
+        sys.path.insert(0, str(DOCS / "_ext"))
+        from constant_docs import defining_comment
+
+        comment = defining_comment(module, name, obj)
+        assert comment and comment[0].strip(), f"{module}.{name}: no #: comment"
+        return
     doc = inspect.getdoc(obj) or ""
     assert doc.strip() and doc.strip().splitlines()[0].strip(), f"{module}.{name}: no summary"
     params = _parameters(obj)

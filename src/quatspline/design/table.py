@@ -36,6 +36,7 @@ STRATEGIES = ("uniform", "constant-angle", "end-refined", "equidistributed", "ad
 AUTO_STRATEGIES = ("equidistributed", "end-refined", "constant-angle", "uniform")
 #: Tried by ``boundary="auto"`` in this order (ties keep the earlier).
 AUTO_BOUNDARIES = ("clamped", "not-a-knot", "natural", "paper")
+#: Largest table the search tries (``max_n``) unless told otherwise.
 DEFAULT_MAX_N = 5000
 N_MIN = 4  # smallest table (not-a-knot needs 4 points)
 EQUIDISTRIBUTION_STEPS = 4  # at most, per table
