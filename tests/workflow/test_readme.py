@@ -27,10 +27,7 @@ import pytest
 
 from quatspline.study.regression import config_mismatch
 
-pytestmark = [pytest.mark.pipeline]
-# The commands run in order in one clone: with pytest-xdist (--dist loadgroup) on one worker.
-if importlib.util.find_spec("xdist"):
-    pytestmark.append(pytest.mark.xdist_group("readme"))
+pytestmark = pytest.mark.pipeline
 
 REPO = Path(__file__).resolve().parents[2]
 README = REPO / "README.md"
