@@ -47,6 +47,7 @@ PAGES = {
     "guide/suspension": 700,
     "guide/maps": 900,
     "guide/export": 300,
+    "guide/dynamics": 400,
     "guide/pipeline": 2000,
     "method": 800,
     "reproduction": 400,

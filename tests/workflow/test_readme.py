@@ -136,7 +136,8 @@ def test_readme_has_commands():
     # every page of the user guide and the getting-started page show code that runs
     pages = {name for name, *_ in cmds}
     assert "README.md" in pages and "docs/getting_started.md" in pages
-    for page in ("curve", "design", "tables", "suspension", "maps", "export", "pipeline"):
+    for page in ("curve", "design", "tables", "suspension", "maps", "export", "dynamics",
+                 "pipeline"):
         assert f"docs/guide/{page}.md" in pages, page
 
 
