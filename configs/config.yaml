@@ -109,8 +109,10 @@ tables:
 # Every reduced run is repeated at dt/2: the tables' effect must move < 1 % (the note).
 # Every geometry with a parameter file: configs/runs/dynamics-full.yaml.
 dynamics:
-  # geometries: each one of `geometries`; default: those with a parameter file in
-  # parameter_dir (hmmwv_front, bmw_e90_front: one double wishbone and the strut); [] = none
+  # One double wishbone and the strut; those not in `geometries` are skipped (so that
+  # `--config geometries=[sedan]` runs the rest of the study alone); [] = none. Without the
+  # key: every one of `geometries` with a parameter file (configs/runs/dynamics-full.yaml).
+  geometries: [hmmwv_front, bmw_e90_front]
   parameter_dir: configs/dynamics
   roads: [bump, sweep]       # quatspline.dynamics.ROADS: the 50 mm half-sine bump, the 1-20 Hz sweep
   durations_s: {bump: 0.2, sweep: 1.0}       # run length per road

@@ -2,16 +2,13 @@
 # the roads' whole suggested runs (the bump 0.4 s, its settling included; the sweep 1 s) and
 # more tables: the paper's method at n = 33 and 98, and two designs at design.figure_tol
 # (1e-7 rad). An overlay: only these keys replace configs/config.yaml's (nested keys merge;
-# the `tables` list is replaced whole). About 4 minutes on 2 cores (the two geometries'
-# design jobs for the designed tables' travels, then the four cases):
+# the `tables` list is replaced whole). About 8 minutes on 2 cores (the four geometries'
+# design jobs for the designed tables' travels, then the eight cases):
 #   snakemake --cores 2 results/dynamics-full/dynamics/summary.csv \
 #       --configfile configs/runs/dynamics-full.yaml
-# sedan and generic have no parameter file: Chrono's sedan and generic double wishbones
-# publish arm and upright masses and a spring on the lower arm, but no vehicle mass, static
-# wheel load or tyre; until one is sourced they are left out rather than invented.
 run: dynamics-full
 dynamics:
-  geometries: [hmmwv_front, bmw_e90_front]
+  geometries: [hmmwv_front, sedan, generic, bmw_e90_front]   # every configs/dynamics/*.yaml
   roads: [bump, sweep]
   durations_s: {bump: 0.4, sweep: 1.0}
   dt_s: {bump: 2.0e-4, sweep: 4.0e-4}

@@ -52,8 +52,7 @@ def test_a_bad_dynamics_key_is_one_line_naming_it(edit, message):
 @pytest.mark.parametrize(
     "edit,message",
     [
-        ({"geometries": ["sedan"]}, "config key 'dynamics.geometries': 'sedan' has no parameter"),
-        ({"geometries": ["nope"]}, "config key 'dynamics.geometries': 'nope' is not one of"),
+        ({"geometries": ["nope"]}, "config key 'dynamics.geometries': 'nope' has no parameter"),
         ({"durations_s": {"bump": 0.2}}, "config key 'dynamics.durations_s': no value for road "
          "'sweep'"),
         ({"exudyn_dt_s": 3e-4}, "config key 'dynamics.exudyn_dt_s': 0.0003 s does not divide"),
@@ -75,13 +74,23 @@ def test_a_dynamics_block_that_cannot_run_is_named(edit, message):
     assert len(str(err.value).splitlines()) == 1
 
 
-def test_the_default_runs_the_geometries_with_parameters():
+def test_without_the_key_every_geometry_with_parameters_runs():
     cfg = _config()
-    apply_defaults(cfg)
     assert cfg["dynamics"]["geometries"] == ["hmmwv_front", "bmw_e90_front"]
-    one = {**_config(), "geometries": ["sedan"]}
+    del cfg["dynamics"]["geometries"]
+    apply_defaults(cfg)
+    assert cfg["dynamics"]["geometries"] == ["hmmwv_front", "sedan", "generic", "bmw_e90_front"]
+    one = {**_config(), "geometries": ["hmmwv_front", "mycar"]}
+    del one["dynamics"]["geometries"]
     apply_defaults(one)
-    assert one["dynamics"]["geometries"] == []  # no parameter file: no dynamics study
+    assert one["dynamics"]["geometries"] == ["hmmwv_front"]  # mycar has no parameter file
+
+
+def test_a_geometry_outside_the_grid_is_skipped(tmp_path):
+    # `--config geometries=[sedan]` runs the rest of the study without the dynamics jobs.
+    work = make_workdir(tmp_path, geometries=["sedan"], run="one")
+    proc = snakemake("--cores", "1", "-n", cwd=work)
+    assert "rule dynamics:" not in proc.stdout and "results/one/summary.csv" in proc.stdout
 
 
 def test_an_invalid_block_stops_before_any_job(tmp_path):

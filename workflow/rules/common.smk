@@ -37,7 +37,9 @@ MAP_FIGURE_GRID = MAP_GRIDS[len(MAP_GRIDS) // 2] if MAP_GRIDS else None  # the m
 # What the table buys (workflow/rules/dynamics.smk), when the config has a `dynamics:` block.
 DYNAMICS = config.get("dynamics") or {}
 DYNAMICS_DIR = DYNAMICS.get("parameter_dir", "configs/dynamics")
-DYNAMICS_CASES = [[g, r] for g in DYNAMICS.get("geometries", []) for r in DYNAMICS.get("roads", [])]
+# Its geometries not in `geometries` are skipped (--config geometries=[sedan] alone).
+DYNAMICS_CASES = [[g, r] for g in DYNAMICS.get("geometries", []) if g in GEOMETRIES
+                  for r in DYNAMICS.get("roads", [])]
 DYNAMICS_DESIGN = any(t["points"] == "design" for t in DYNAMICS.get("tables", []))
 DYNAMICS_FIGURES = [f"{k}_{g}_{r}" for g, r in DYNAMICS_CASES for k in ("response", "error")] + (
     ["cost"] if DYNAMICS_CASES else []

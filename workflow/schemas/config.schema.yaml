@@ -242,8 +242,9 @@ properties:
         type: array
         uniqueItems: true
         description: >
-          geometries of the dynamics study, each one of `geometries` (default: those with a
-          parameter file; [] = no dynamics study)
+          geometries of the dynamics study, each with a parameter file; those not in
+          `geometries` are skipped (default: every one of `geometries` with a parameter file;
+          [] = no dynamics study)
         items: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
       parameter_dir:
         type: string

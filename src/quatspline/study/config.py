@@ -305,9 +305,10 @@ def check_config(config: dict, base: str | Path = ".") -> None:
 def check_dynamics(config: dict, base: str | Path = ".") -> None:
     """Raise ValueError naming the key if the ``dynamics`` block cannot run.
 
-    Checks: every geometry is one of ``geometries`` and has a parameter file
-    that loads; every road has a duration and a step of at least one step;
-    Exudyn's step divides every road's; table names are unique, a
+    Checks: every geometry has a parameter file that loads (those not in
+    ``geometries`` are skipped by the workflow, not an error); every road has
+    a duration and a step of at least one step; Exudyn's step divides every
+    road's; table names are unique, a
     constant-angle table has ``n`` and a design table a ``strategy`` of the
     design study's grid (with its boundary, not skipped).
     """
@@ -317,11 +318,6 @@ def check_dynamics(config: dict, base: str | Path = ".") -> None:
     if not dyn:
         return
     for name in dyn["geometries"]:
-        if name not in config["geometries"]:
-            raise ValueError(
-                f"config key 'dynamics.geometries': {name!r} is not one of 'geometries' "
-                f"{config['geometries']}"
-            )
         path = Path(base) / dyn["parameter_dir"] / f"{name}.yaml"
         if not path.is_file():
             raise ValueError(
