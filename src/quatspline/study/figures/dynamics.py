@@ -60,8 +60,9 @@ def figure_response(series_csv, stem, title: str):
     names = list(dict.fromkeys(df.kinematics))
     styles = _styles(names)
     with style():
-        fig, (top, bottom) = plt.subplots(2, 1, figsize=(7.0, 5.2), sharex=True,
-                                          layout="constrained")  # fmt: skip
+        # A fixed layout (constrained layout's tight boxes cost seconds on long series).
+        fig, (top, bottom) = plt.subplots(2, 1, figsize=(7.0, 5.6), sharex=True)
+        fig.subplots_adjust(left=0.12, right=0.97, bottom=0.09, top=0.84, hspace=0.08)
         exact = df[df.kinematics == "exact"]
         top.plot(exact.time_s, exact.road_mm, color="0.55", lw=0.8, label="road")
         for name in names:
@@ -71,8 +72,13 @@ def figure_response(series_csv, stem, title: str):
         top.set_ylabel("travel, road (mm)")
         bottom.set_ylabel("spring force (N)")
         bottom.set_xlabel("time (s)")
-        top.legend(loc="upper right", ncol=2)
-        fig.suptitle(title)
+        fig.legend(
+            *top.get_legend_handles_labels(),
+            loc="upper center",
+            ncol=3,
+            bbox_to_anchor=(0.54, 0.945),
+        )  # above the panels, off the curves
+        fig.suptitle(title, y=0.99)
         data = df[["kinematics", "time_s", "road_mm", "travel_mm", "spring_force_N"]]
         return save_figure(fig, stem, data.reset_index(drop=True))
 
@@ -88,7 +94,8 @@ def figure_errors(series_csv, stem, title: str):
     labels = {"travel_err_mm": "travel error (mm)", "angle_err_rad": "angle error (rad)",
               "spring_force_err_N": "spring-force error (N)"}  # fmt: skip
     with style():
-        fig, axes = plt.subplots(3, 1, figsize=(7.0, 6.6), sharex=True, layout="constrained")
+        fig, axes = plt.subplots(3, 1, figsize=(7.0, 6.6), sharex=True)
+        fig.subplots_adjust(left=0.12, right=0.97, bottom=0.08, top=0.93, hspace=0.08)
         for ax, (col, label) in zip(axes, labels.items(), strict=True):
             for name in names:
                 run = err[err.kinematics == name]
@@ -114,7 +121,6 @@ def figure_cost(summary_csv, stem, title: str = "Cost per simulated second"):
     nrow = -(-len(cases) // ncol)
     kinds = list(dict.fromkeys(df.kinematics))
     styles = _styles(kinds)
-    xmax = 1.9 * float(df.seconds_per_simulated_second.max())
     with style():
         fig, axes = plt.subplots(nrow, ncol, figsize=(5.2 * ncol, 0.5 * len(kinds) * nrow + 1.4),
                                  squeeze=False, layout="constrained")  # fmt: skip
@@ -122,6 +128,8 @@ def figure_cost(summary_csv, stem, title: str = "Cost per simulated second"):
             rows = df[(df.geometry == g) & (df.road == r)].set_index("kinematics").reindex(kinds)
             y = np.arange(len(kinds))
             cost = rows.seconds_per_simulated_second.to_numpy(float)
+            xmax = 2.2 * float(np.nanmax(cost))  # room for the text right of the bars
+            base = float(rows.seconds_per_simulated_second.get("exact", np.nan))
             ax.barh(y, cost, color=[styles[k]["color"] for k in kinds], alpha=0.8)
             for yk, k, c in zip(y, kinds, cost, strict=True):
                 if not np.isfinite(c):
@@ -131,6 +139,7 @@ def figure_cost(summary_csv, stem, title: str = "Cost per simulated second"):
                     "reference"
                     if k == "exact"
                     else f"{row.max_travel_err_mm:.1e} mm, {row.max_angle_err_rad:.1e} rad"
+                    + (f"; {base / c:.1f}x" if np.isfinite(base) else "")
                 )
                 ax.text(c + 0.02 * xmax, yk, text, va="center", fontsize=7.5)  # fmt: skip
             ax.set_yticks(y, kinds)
@@ -142,7 +151,8 @@ def figure_cost(summary_csv, stem, title: str = "Cost per simulated second"):
         for ax in axes.ravel()[len(cases) :]:
             ax.set_visible(False)
         fig.suptitle(
-            f"{title}\n(bars: wall time; text: max travel and angle error against exact)",
+            f"{title}\n(bars: wall time; text: max travel and angle error against exact; "
+            "speed-up over exact)",
             fontsize="medium",
         )
         cols = ["geometry", "road", "kinematics", "seconds_per_simulated_second",

@@ -26,7 +26,9 @@ twice); it is written to the row's note and must stay below 1 % of the effect.
 Outputs: the time series of every run at ``dt`` (Exudyn: the smallest arm
 mass) and one summary row per kinematics (:data:`SUMMARY_COLUMNS`).
 ``seconds_per_simulated_second`` is a timing (wall clock over simulated
-time), excluded from the byte-identity and regression checks.
+time after an untimed warm-up run; the faster of the ``dt`` run and the
+``dt / 2`` run per step, scaled to ``dt``; Exudyn's the faster of its arm
+masses, at its own step), excluded from the byte-identity and regression checks.
 """
 
 from __future__ import annotations
@@ -157,8 +159,11 @@ def dynamics_case(parameters_yaml, geometry: str, road: str, duration: float, dt
                       file=sys.stderr)  # fmt: skip
             n = s.pose.times.size
             note = f"{n} points; effect moves {change:.1g} (relative) at dt/2"
+        # The faster of the two repetitions (the dt / 2 run per step, scaled to dt) against a
+        # shared machine's noise.
+        fine = runs[s.name][1].seconds_per_simulated_second / 2.0
         rows.append({"geometry": geometry, "road": road, "kinematics": s.name, **err,
-                     "seconds_per_simulated_second": run.seconds_per_simulated_second,
+                     "seconds_per_simulated_second": min(run.seconds_per_simulated_second, fine),
                      "note": note})  # fmt: skip
         series.append(_series(run, s.name))
     if arm_mass_ratios:
@@ -190,7 +195,7 @@ def _exudyn(p, free, profile, duration, dt, exudyn_dt, ratios, ref):
         parts.append(f"massless limit {limit:.1g} mm")
     parts.append(f"generalized-alpha, dt {exudyn_dt:g} s")
     row = {"kinematics": "exudyn", **errs[-1],
-           "seconds_per_simulated_second": runs[-1].seconds_per_simulated_second,
+           "seconds_per_simulated_second": min(r.seconds_per_simulated_second for r in runs),
            "note": "; ".join(parts)}  # fmt: skip
     return row, runs[-1]
 
