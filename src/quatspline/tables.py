@@ -1,7 +1,9 @@
 """Users' look-up tables: reading a CSV of travel, orientation and wheel centre.
 
 A table is a CSV file with a header row (lines starting with ``#`` before
-the header are comments) and one row per look-up point. Columns are found by
+the header are comments) and one row per look-up point; its fields are
+separated by ``,``, ``;`` or tabs, whichever splits the header row most (what
+spreadsheet programs write in different locales), with decimal points. Columns are found by
 name, in any order; other columns are ignored (so the suite's own
 ``results/datapoints/*.csv`` load as they are).
 
@@ -135,8 +137,9 @@ def _read_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
     except OSError as exc:
         raise TableError(f"{path}: cannot read: {exc.strerror or exc}") from None
     header, rows = None, []
+    lines = text.splitlines()
     try:
-        for lineno, fields in enumerate(csv.reader(text.splitlines()), start=1):
+        for lineno, fields in enumerate(csv.reader(lines, delimiter=_delimiter(lines)), start=1):
             if not fields or all(not f.strip() for f in fields):
                 continue
             if header is None:
@@ -153,6 +156,23 @@ def _read_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
     if dup:
         raise TableError(f"{path}: column {dup[0]!r} appears more than once in the header")
     return header, rows
+
+
+#: Field separators a table may use: what spreadsheet programs write (``;`` in locales
+#: whose decimal mark is a comma, tab for "text" exports); ``,`` unless the header says so.
+_DELIMITERS = (",", ";", "\t")
+
+
+def _delimiter(lines) -> str:
+    """The separator of the header (the first line that is not blank or a comment).
+
+    The one that splits it into the most fields (``,`` on a tie), so that a table
+    written with ``;`` or tabs reads as it does with commas.
+    """
+    for line in lines:
+        if line.strip() and not line.lstrip().startswith("#"):
+            return max(_DELIMITERS, key=lambda d: (line.count(d), d == ","))
+    return ","
 
 
 def _find(path, header, names, why: str) -> list[int]:
@@ -187,8 +207,11 @@ def _numbers(path, header, rows, columns: list[int]) -> np.ndarray:
             try:
                 value = float(cell)
             except ValueError:
+                comma = (" (a decimal comma? write numbers with a decimal point)"
+                         if "," in cell else "")  # fmt: skip
                 raise TableError(
                     f"{path}, line {lineno}, column {header[col]!r}: {cell!r} is not a number"
+                    f"{comma}"
                 ) from None
             if not np.isfinite(value):
                 raise TableError(

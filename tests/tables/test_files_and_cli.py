@@ -104,7 +104,10 @@ def test_eval_errors(tmp_path, capsys):
     spline = tmp_path / "s.json"
     main(["fit", str(EXAMPLE), "-o", str(spline)])
     assert main(["eval", str(spline), "--at", "120"]) == 2
-    assert "outside the data range" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    # the command names its own flag, not the library's keyword
+    assert "outside the data range" in err and "pass --extrapolate" in err
+    assert "extrapolate=True" not in err
     assert main(["eval", str(spline), "--grid", "0", "1", "x"]) == 2
     assert "--grid NUM must be a positive integer" in capsys.readouterr().err
     bad = tmp_path / "bad.json"
@@ -112,6 +115,21 @@ def test_eval_errors(tmp_path, capsys):
     assert main(["eval", str(bad), "--at", "0"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and str(bad) in err
+
+
+def test_eval_extrapolates_with_its_flag(tmp_path, capsys):
+    spline = tmp_path / "s.json"
+    main(["fit", str(EXAMPLE), "-o", str(spline)])
+    out = tmp_path / "x.csv"
+    assert main(["eval", str(spline), "--at", "-85", "85", "--extrapolate", "-o", str(out)]) == 0
+    pose = PoseSpline.load(spline)
+    pose.orientation.extrapolate = pose.position.extrapolate = True
+    df = pd.read_csv(out)
+    ref = pose(np.array([-85.0, 85.0]))
+    np.testing.assert_array_equal(np.abs(df[["qx", "qy", "qz", "qw"]]), np.abs(ref.as_quat()))
+    np.testing.assert_array_equal(df.iloc[:, -3:], pose.wheel_centre(np.array([-85.0, 85.0])))
+    assert main(["eval", str(spline), "--at", "85"]) == 2  # the file itself is unchanged
+    capsys.readouterr()
 
 
 def test_suite_datapoints_fit_as_they_are(suite_files, tmp_path):

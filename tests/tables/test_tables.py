@@ -36,6 +36,30 @@ def suite(suite_files):
     return df, Rotation.from_quat(df[["qx", "qy", "qz", "qw"]].to_numpy())
 
 
+@pytest.mark.parametrize("sep", [";", "\t"])
+def test_semicolon_and_tab_tables_read_as_commas_do(suite_files, tmp_path, sep):
+    df = pd.read_csv(suite_files[0])
+    path = tmp_path / "locale.csv"
+    with open(path, "w") as fh:
+        fh.write("# exported by a spreadsheet, a comment line with, commas\n")
+        df.to_csv(fh, index=False, sep=sep, float_format="%.17g")
+    t, ref = read_table(path), read_table(suite_files[0])
+    np.testing.assert_array_equal(t.travel, ref.travel)
+    np.testing.assert_array_equal(t.rotation.as_quat(), ref.rotation.as_quat())
+    np.testing.assert_array_equal(t.wheel_centre, ref.wheel_centre)
+    # the command reads it too
+    assert main(["check", str(path)]) == 0
+
+
+def test_a_decimal_comma_is_named(suite_files, tmp_path):
+    df = pd.read_csv(suite_files[0])
+    path = tmp_path / "comma.csv"
+    df.to_csv(path, index=False, sep=";", decimal=",")
+    with pytest.raises(TableError, match=r"line 2, column 'travel_mm': '-80(,0)?' is not a number "
+                       r"\(a decimal comma\? write numbers with a decimal point\)"):
+        read_table(path)
+
+
 def test_other_orientation_formats_give_the_same_rotations(suite, tmp_path):
     df, rot = suite
     base = pd.DataFrame({"stroke": df.travel_mm})

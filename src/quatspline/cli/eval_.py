@@ -6,7 +6,8 @@ along the rows), for 1/2/3 the angular velocity wx_F,wy_F,wz_F (rad/mm),
 acceleration ax_F.. (rad/mm^2) or jerk jx_F.. (rad/mm^3) in frame F (body or
 space); when the table had wheel-centre columns, the wheel centre wc_x,wc_y,wc_z
 (mm) or its derivative of the same order (wc_vx.., wc_ax.., wc_jx..).
-Without -o the CSV goes to stdout.
+Without -o the CSV goes to stdout. A curve evaluates only on its travel range
+unless --extrapolate (its end segments' polynomials continued beyond it).
 
 A steered map (a file `quatspline fit` wrote from a travel x rack table) takes
 pairs: --at T:R ... (e.g. --at -12.5:20 0:0), --grid T0 T1 NT R0 R1 NR (the
@@ -64,7 +65,17 @@ def add_arguments(parser) -> None:
         default="body",
         help="frame of the angular rates (default body)",
     )
+    parser.add_argument(
+        "--extrapolate",
+        action="store_true",
+        help="evaluate a curve's end segments beyond its travel range (a map does not "
+        "extrapolate)",
+    )
     parser.add_argument("-o", "--output", metavar="OUT.csv", help="write here instead of stdout")
+
+
+#: The library's advice for a query outside the range, and the command's own flag.
+_LIBRARY_ADVICE, _COMMAND_ADVICE = "pass extrapolate=True", "pass --extrapolate"
 
 
 def _number(text, what) -> float:
@@ -195,22 +206,33 @@ def run(args) -> int:
     try:
         if _is_surface_file(args.spline):
             pose = PoseSurface.load(args.spline)
+            if args.extrapolate:
+                raise CommandError(f"{args.spline}: --extrapolate: a map does not extrapolate")
             meta = pose.metadata or {}
             t, r = _pairs(args)
             columns = (meta.get("time_column", "travel_mm"), meta.get("rack_column", "rack_mm"))
             header, cols = map_columns(pose, t, r, _map_order(args.order), args.frame, columns)
         else:
             pose = PoseSpline.load(args.spline)
+            if args.extrapolate:
+                _extrapolating(pose)
             x = _travels(args)
             time_column = (pose.metadata or {}).get("time_column", "travel_mm")
             header, cols = evaluate_columns(pose, x, _curve_order(args.order), args.frame,
                                             time_column)  # fmt: skip
     except ValueError as exc:
-        msg = str(exc)
+        msg = str(exc).replace(_LIBRARY_ADVICE, _COMMAND_ADVICE)
         raise CommandError(msg if msg.startswith(str(args.spline)) else
                            f"{args.spline}: {msg}") from None  # fmt: skip
     _write(args, header, cols)
     return 0
+
+
+def _extrapolating(pose) -> None:
+    """Let the loaded curve (and its wheel-centre spline) evaluate beyond the travel range."""
+    pose.orientation.extrapolate = True
+    if pose.position is not None:
+        pose.position.extrapolate = True
 
 
 def _write(args, header, cols) -> None:
