@@ -1,11 +1,11 @@
 """Every command of README.md and of the docs' pages works, run as a newcomer would.
 
 Each ```sh block of README.md and of the documentation's Markdown pages (docs/**/*.md,
-README first, then the pages in path order) is split into commands (backslash
-continuations joined) and run in order with bash in one temporary copy of the
-repository's tracked files; each ```python block is run with this interpreter. A command
-added to the README or to a page is picked up without touching this file (blocks meant
-to be read, not run, are ```text). The few commands
+README first, then the pages in path order, then configs/suspension/README.md) is split
+into commands (backslash continuations joined) and run in order with bash in one
+temporary copy of the repository's tracked files; each ```python block is run with this
+interpreter. A command added to the README or to a page is picked up without touching
+this file (blocks meant to be read, not run, are ```text). The few commands
 exercised differently are listed in ELSEWHERE (with the reason) and DRY_RUN
 (run with `-n`, with the reason); a skip always says why.
 
@@ -33,6 +33,8 @@ REPO = Path(__file__).resolve().parents[2]
 README = REPO / "README.md"
 # The documentation's pages (docs/_build is the build output).
 DOC_PAGES = sorted(p for p in (REPO / "docs").rglob("*.md") if "_build" not in p.parts)
+# The geometry files' own README (the docs' suspension page includes it).
+GEOMETRY_README = REPO / "configs" / "suspension" / "README.md"
 BASELINE = REPO / "tests" / "regression" / "baseline"
 
 # (pattern, reason): commands that are not run here.
@@ -76,9 +78,10 @@ def readme_blocks(path=README):
 
 def readme_commands():
     """(file, language, text): every command of the sh blocks (continuations joined) and
-    every python block of README.md, then of the docs' pages."""
+    every python block of README.md, then of the docs' pages, then of the geometry files'
+    README (configs/suspension/README.md)."""
     out = []
-    for path in (README, *DOC_PAGES):
+    for path in (README, *DOC_PAGES, GEOMETRY_README):
         name = path.relative_to(REPO).as_posix()
         for lang, text in readme_blocks(path):
             if lang == "sh":
@@ -136,6 +139,7 @@ def test_readme_has_commands():
     # every page of the user guide and the getting-started page show code that runs
     pages = {name for name, *_ in cmds}
     assert "README.md" in pages and "docs/getting_started.md" in pages
+    assert "configs/suspension/README.md" in pages
     for page in ("curve", "design", "tables", "suspension", "maps", "export", "dynamics",
                  "pipeline"):
         assert f"docs/guide/{page}.md" in pages, page
