@@ -22,6 +22,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.ticker import NullLocator
 
 from quatspline.study.plotting import save_figure, style
 from quatspline.study.studies.dynamics import trajectory_errors
@@ -102,6 +103,8 @@ def figure_errors(series_csv, stem, title: str):
                 s = dict(styles[name], ls="-", alpha=1.0, lw=1.0)
                 ax.semilogy(run.time_s, np.maximum(run[col], FLOORS[col]), label=name, **s)
             ax.set_ylabel(label)
+            # No minor ticks over ten decades: their layout is most of the figure's cost.
+            ax.yaxis.set_minor_locator(NullLocator())
         axes[-1].set_xlabel("time (s)")
         axes[0].legend(loc="lower right", ncol=len(names))
         fig.suptitle(title + ": error against exact kinematics")
@@ -122,8 +125,13 @@ def figure_cost(summary_csv, stem, title: str = "Cost per simulated second"):
     kinds = list(dict.fromkeys(df.kinematics))
     styles = _styles(kinds)
     with style():
-        fig, axes = plt.subplots(nrow, ncol, figsize=(5.2 * ncol, 0.5 * len(kinds) * nrow + 1.4),
-                                 squeeze=False, layout="constrained")  # fmt: skip
+        height = 0.5 * len(kinds) * nrow + 1.4
+        fig, axes = plt.subplots(nrow, ncol, figsize=(5.2 * ncol, height), squeeze=False)
+        # A fixed layout (constrained layout's tight boxes are a third of the cost): room for
+        # the kinematics' names left of each column, the two-line title on top.
+        fig.subplots_adjust(left=1.4 / (5.2 * ncol), right=0.98, bottom=0.55 / height,
+                            top=1.0 - 0.85 / height, wspace=0.5 if ncol > 1 else 0.2,
+                            hspace=1.1 / (0.5 * len(kinds)))  # fmt: skip
         for ax, (g, r) in zip(axes.ravel(), cases, strict=False):
             rows = df[(df.geometry == g) & (df.road == r)].set_index("kinematics").reindex(kinds)
             y = np.arange(len(kinds))
