@@ -288,3 +288,21 @@ def test_comparison_reports_a_perturbed_map_summary():
     bad.loc[i, "toe_max_err_deg"] *= 1.0001
     diffs = compare_tables(bad, base, *args, name="maps/summary.csv")
     assert len(diffs) == 1 and "method=bilinear-slerp" in diffs[0] and "toe_max_err_deg" in diffs[0]
+
+
+def test_comparison_reports_a_perturbed_dynamics_summary():
+    base = pd.read_csv(BASELINE / "dynamics/summary.csv")
+    spec = TABLES["dynamics/summary.csv"]
+    args = (spec["keys"], spec["exact"], spec["skip"], spec.get("floor"))
+    kw = {"rtols": spec.get("rtols")}
+    # The timing and the note (its 1-2 digit values) are never compared.
+    slower = base.assign(seconds_per_simulated_second=base.seconds_per_simulated_second * 3,
+                         note="other text")  # fmt: skip
+    assert not compare_tables(slower, base, *args, **kw)
+    bad = base.copy()
+    i = int(np.flatnonzero(bad.kinematics.str.startswith("table:"))[0])
+    bad.loc[i, "max_travel_err_mm"] *= 1.001  # a table's trajectory error moved by 0.1 %
+    bad.loc[0, "max_angle_err_rad"] = 1e-14  # exact's own error is 0
+    diffs = compare_tables(bad, base, *args, name="dynamics/summary.csv", **kw)
+    assert len(diffs) == 2 and "max_travel_err_mm" in " ".join(diffs)
+    assert f"kinematics={bad.kinematics[i]}" in " ".join(diffs)

@@ -91,20 +91,18 @@ TABLES = {
     },
     # What the table buys: trajectory errors against the exact run (0 for exact itself).
     # A table's error is the difference of two runs that agree to 1e-6..1e-4 mm, 1e-9..1e-7
-    # rad and 1e-4..1e-2 N; both runs carry the same float64 rounding (~1e-15 relative of
-    # 50 mm, 1e4 N, accumulated over <= 2500 damped RK4 steps), so a difference moves by
-    # <= 1e-8 relative of itself (the default rtol 1e-6 would hold). Exudyn's (1e-3..1e-1
-    # mm) comes out of Newton iterations to 1e-10 (relative and absolute) per step whose
-    # residual moves with the kernels: 1e-10 m over a 1e-5 m difference, rtol 1e-4 on the
-    # three columns (one rtol per column; the table rows sit far inside it). `note` is text
-    # of 1-2 digit values (the halving change, Exudyn's arm masses and massless limit, the
-    # travel span) whose last digit can flip with them: skipped, as the timing.
+    # rad and 1e-4..1e-2 N; both carry the same float64 rounding (~1e-15 relative of 50 mm
+    # and 1e4 N over <= 2500 damped RK4 steps), and the table's fit (BLAS) moves its data by
+    # round-off: a difference moves by ~1e-8 relative of itself. Exudyn's (1e-3..1e-2 mm) is
+    # Newton-converged to 1e-10 per step. Measured with OpenBLAS's Prescott kernels against
+    # the default: <= 7e-9 relative (a designed table's travel error), Exudyn <= 4e-10; the
+    # default rtol 1e-6 holds with margin. `note` is text of 1-2 digit values (the halving
+    # change, Exudyn's differences and massless limit, the travel span) whose last digit
+    # could flip: skipped, as the timing.
     "dynamics/summary.csv": {
         "keys": ["geometry", "road", "kinematics"],
         "exact": [],
         "skip": ["seconds_per_simulated_second", "note"],
-        "rtols": {"max_travel_err_mm": 1e-4, "max_angle_err_rad": 1e-4,
-                  "max_spring_force_err_N": 1e-4},  # fmt: skip
     },
     # Truth vs Exudyn: round-off-level differences match while both are within the targets.
     "truth_check.csv": {

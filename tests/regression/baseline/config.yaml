@@ -46,6 +46,33 @@ config:
     - 1.0e-07
     - 1.0e-08
     - 1.0e-09
+  dynamics:
+    dt_s:
+      bump: 0.0002
+      sweep: 0.0004
+    durations_s:
+      bump: 0.2
+      sweep: 1.0
+    exudyn_arm_mass_ratios:
+    - 0.01
+    - 0.001
+    exudyn_dt_s: 0.0002
+    geometries:
+    - hmmwv_front
+    - bmw_e90_front
+    parameter_dir: configs/dynamics
+    roads:
+    - bump
+    - sweep
+    tables:
+    - boundary: paper
+      n: 33
+      name: paper-n33
+      points: constant-angle
+    - boundary: clamped
+      name: design-1e-7
+      points: design
+      strategy: equidistributed
   geometries:
   - hmmwv_front
   - sedan
