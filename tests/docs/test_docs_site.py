@@ -58,7 +58,8 @@ PAGES = {
 # The modules of the API reference: every name of their __all__ has an entry.
 API_MODULES = [
     "quatspline", "quatspline.pose", "quatspline.tables", "quatspline.accuracy",
-    "quatspline.design", "quatspline.suspension", "quatspline.engines.exudyn",
+    "quatspline.design", "quatspline.suspension", "quatspline.dynamics",
+    "quatspline.engines.exudyn", "quatspline.engines.exudyn_dynamics",
     "quatspline.engines.truth_check", "quatspline.export", "quatspline.metrics",
     "quatspline.cli",
 ]  # fmt: skip

@@ -153,6 +153,19 @@ def _point(value, key):
 def parameters_from_mapping(data: Mapping, origin: str = "<mapping>") -> CornerParameters:
     """:class:`CornerParameters` from a parsed YAML mapping (layout in the module docstring).
 
+    Parameters
+    ----------
+    data : Mapping
+        The parsed file: ``geometry``, ``body``, ``spring``, ``tyre`` (units
+        as in the module docstring).
+    origin : str
+        Where it came from, for the messages.
+
+    Returns
+    -------
+    CornerParameters
+        In SI units.
+
     Raises
     ------
     ValueError
@@ -215,7 +228,23 @@ def parameters_from_mapping(data: Mapping, origin: str = "<mapping>") -> CornerP
 
 
 def load_parameters(path: str | Path) -> CornerParameters:
-    """Read a corner's parameter file (:func:`parameters_from_mapping`); errors name the file."""
+    """Read a corner's parameter file (:func:`parameters_from_mapping`); errors name the file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A YAML file such as ``configs/dynamics/hmmwv_front.yaml``.
+
+    Returns
+    -------
+    CornerParameters
+        In SI units.
+
+    Raises
+    ------
+    ValueError
+        Naming the file and the key.
+    """
     path = Path(path)
     with path.open(encoding="utf-8") as fh:
         data = yaml.safe_load(fh)

@@ -163,8 +163,17 @@ def rotation_angle(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
 def compare(run: Run, reference: Run) -> dict:
     """Largest differences of ``run`` from ``reference`` on the same time grid.
 
-    Returns ``max_travel_err_mm``, ``max_angle_err_rad`` (:func:`rotation_angle`)
-    and ``max_spring_force_err_N``.
+    Parameters
+    ----------
+    run, reference : Run
+        Two runs of the same road, duration and step.
+
+    Returns
+    -------
+    dict
+        ``max_travel_err_mm``, ``max_angle_err_rad`` (the angle of the relative
+        rotation, :func:`~quatspline.metrics.rotation_angle`) and
+        ``max_spring_force_err_N``.
 
     Raises
     ------
@@ -183,10 +192,22 @@ def compare(run: Run, reference: Run) -> dict:
 def step_halving(corner, road, duration: float, dt: float) -> dict:
     """The integration error of ``dt`` estimated by a run with ``dt / 2``.
 
-    Returns the :func:`compare` of the ``dt`` run against the ``dt / 2`` run
-    on the ``dt`` grid (every second point of the finer run), and both runs
-    (``"coarse"``, ``"fine"``). For a fourth-order scheme the error of the
-    coarse run is about ``16/15`` of the difference.
+    Parameters
+    ----------
+    corner : CornerDynamics
+        The model.
+    road : callable
+        Road height (m) against time (s), e.g. ``ROADS["bump"]``.
+    duration, dt : float
+        Simulated time and the coarse step (s).
+
+    Returns
+    -------
+    dict
+        The :func:`compare` of the ``dt`` run against the ``dt / 2`` run on
+        the ``dt`` grid (every second point of the finer run), and both runs
+        (``"coarse"``, ``"fine"``). For a fourth-order scheme the error of the
+        coarse run is about ``16/15`` of the difference.
     """
     coarse = simulate(corner, road, duration, dt)
     fine = simulate(corner, road, duration, 0.5 * dt)
@@ -214,12 +235,24 @@ def _differences(run: Run, reference: Run, every: int = 1) -> np.ndarray:
 def effect_halving(corner, reference, road, duration: float, dt: float) -> dict:
     """The integration error of the difference between two corners' runs, by step halving.
 
-    Runs ``corner`` and ``reference`` (e.g. a table's and the exact one) with
-    ``dt`` and ``dt / 2``. Returns ``effect``: the :func:`compare` of the two
-    ``dt`` runs; ``change``: the largest change of their difference between
-    the steps on the ``dt`` grid, under the same keys (travel in mm, the
-    relative rotation vector's change in rad, spring force in N); and the
-    four runs (``"runs"``: corner and reference at ``dt``, then at ``dt / 2``).
+    Parameters
+    ----------
+    corner, reference : CornerDynamics
+        Two models of one corner, e.g. a table's and the exact one (with the
+        same free length).
+    road : callable
+        Road height (m) against time (s).
+    duration, dt : float
+        Simulated time and the coarse step (s).
+
+    Returns
+    -------
+    dict
+        ``effect``: the :func:`compare` of the two ``dt`` runs; ``change``: the
+        largest change of their difference between the steps on the ``dt``
+        grid, under the same keys (travel in mm, the relative rotation vector's
+        change in rad, spring force in N); and the four runs (``"runs"``:
+        corner and reference at ``dt``, then at ``dt / 2``).
     """
     runs = [simulate(c, road, duration, h) for h in (dt, 0.5 * dt) for c in (corner, reference)]
     coarse = _differences(runs[0], runs[1])

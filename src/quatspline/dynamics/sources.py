@@ -47,6 +47,11 @@ class ReferenceKinematics:
 
     The same numbers as :class:`ExactKinematics` to ~1e-13 relative (tested),
     at ~10 ms per call: for checks, not runs.
+
+    Parameters
+    ----------
+    model : SuspensionCorner
+        An exact model (:func:`quatspline.suspension.load_model`).
     """
 
     name = "exact-reference"

@@ -16,7 +16,7 @@ The bodies and joints of :class:`~quatspline.engines.exudyn.ExudynCorner`
   translations across its axis at the top mount (``CreateGenericJoint``);
 * the coil-over a ``CreateSpringDamper`` between the chassis point and the
   upright point, free length as the reduced model's
-  (:attr:`~quatspline.dynamics.corner.CornerDynamics.free_length`);
+  (``free_length`` of :class:`~quatspline.dynamics.CornerDynamics`);
 * the tyre a coordinate spring on the upright node's z displacement (the
   travel) with a user function, ``-k_t max(0, d_0 + r(t) - u_z)`` (Exudyn's
   connector force acts against the displacement).
@@ -237,6 +237,18 @@ def massless_limit(masses, differences) -> float:
     mm): ``d(0) = d_1 - m_1 (d_0 - d_1) / (m_0 - m_1)``. What is left at zero
     arm mass is the engines' own discretisation (and the reduced model's
     integration) error, not the reduction's.
+
+    Parameters
+    ----------
+    masses : (float, float)
+        Two different arm masses (kg).
+    differences : (float, float)
+        The difference measured at each.
+
+    Returns
+    -------
+    float
+        ``d(0)``.
     """
     (m0, m1), (d0, d1) = masses, differences
     return float(d1 - m1 * (d0 - d1) / (m0 - m1))
