@@ -234,16 +234,22 @@ def test_readme_copies_match_the_results(results, tmp_path):
 
     docs = REPO / "docs" / "readme"
     table = claims_markdown(pd.read_csv(results / "claims.csv"))
-    regenerate = "regenerate with `snakemake --cores 1 readme` and commit docs/readme, README.md"
+    regenerate = ("regenerate with `snakemake --cores 1 readme` and commit docs/readme, "
+                  "docs/figures, README.md")
     assert (docs / "claims.md").read_text() == table + "\n", regenerate
     assert table in (REPO / "README.md").read_text(), regenerate
     paper = yaml.safe_load((results / "config.yaml").read_text())["config"]["paper_geometry"]
-    for copy, made in (
-        ("fig3_error.png", results / "figures" / "fig3_error.png"),
-        ("corner.png", results / "figures" / paper / "corner.png"),
-    ):
-        err = compare_png(made, docs / copy, IMAGE_RMS_TOL, tmp_path)
-        assert err is None, f"{copy}: {err}; {regenerate}"
+    copies = [
+        (docs / "fig3_error.png", results / "figures" / "fig3_error.png"),
+        (docs / "corner.png", results / "figures" / paper / "corner.png"),
+    ]
+    # the figures the docs' pages show (rule readme's DOCS_FIGURES)
+    shown = sorted((REPO / "docs" / "figures").glob("*.png"))
+    assert len(shown) >= 4
+    copies += [(copy, results / "figures" / copy.name) for copy in shown]
+    for copy, made in copies:
+        err = compare_png(made, copy, IMAGE_RMS_TOL, tmp_path)
+        assert err is None, f"{copy.relative_to(REPO)}: {err}; {regenerate}"
 
 
 def test_a_refused_case_is_compared_by_its_status_only():

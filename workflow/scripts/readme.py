@@ -12,4 +12,5 @@ with job_log(sm.log[0]):
         sm.output.claims,
         sm.output.figure,
         sm.output.corner,
+        dict(zip(sm.input.docs_figures, sm.output.docs_figures, strict=True)),
     )

@@ -606,10 +606,18 @@ def design_recording(tables_csv, errors_csv, out_rrd, title):
     write_design_recording(out_rrd, pd.read_csv(tables_csv), pd.read_csv(errors_csv), title)
 
 
-def readme(claims_csv, figure, corner, out_claims, out_figure, out_corner, readme_md="README.md"):
-    """``docs/readme/`` copies and the claims table in ``readme_md`` from results."""
+def readme(
+    claims_csv, figure, corner, out_claims, out_figure, out_corner, copies=None,
+    readme_md="README.md",
+):  # fmt: skip
+    """``docs/readme/`` copies and the claims table in ``readme_md`` from results.
+
+    ``copies`` maps further figures of results/ to their copies (``docs/figures/``).
+    """
     import shutil
 
+    for made, copy in (copies or {}).items():
+        shutil.copyfile(made, copy)
     from quatspline.study.report.markdown import claims_markdown, readme_block
 
     table = claims_markdown(pd.read_csv(claims_csv))
