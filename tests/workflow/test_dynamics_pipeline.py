@@ -74,6 +74,19 @@ def test_a_dynamics_block_that_cannot_run_is_named(edit, message):
     assert len(str(err.value).splitlines()) == 1
 
 
+def test_without_dynamics_jobs_the_tables_need_no_design():
+    # tests/slurm/small.yaml: no dynamics geometries, and a design grid without the default's
+    # clamped equidistributed table
+    cfg = _config(geometries=[])
+    cfg["design"]["boundaries"] = ["paper", "not-a-knot"]
+    check_schema(cfg, SCHEMA)
+    apply_defaults(cfg)
+    check_config(cfg, REPO)
+    cfg["dynamics"]["geometries"] = ["hmmwv_front"]
+    with pytest.raises(ValueError, match=r"dynamics.tables\[1\]' \(design-1e-7\): the design"):
+        check_config(cfg, REPO)
+
+
 def test_without_the_key_every_geometry_with_parameters_runs():
     cfg = _config()
     assert cfg["dynamics"]["geometries"] == ["hmmwv_front", "bmw_e90_front"]

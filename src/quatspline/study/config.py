@@ -348,6 +348,8 @@ def check_dynamics(config: dict, base: str | Path = ".") -> None:
     if dup:
         raise ValueError(f"config key 'dynamics.tables': name {dup[0]!r} appears more than once")
     design = config.get("design") or {}
+    if not dyn["geometries"]:
+        return  # no dynamics jobs: their tables need no design (the small grids, the quick run)
     for k, t in enumerate(dyn["tables"]):
         key = f"config key 'dynamics.tables[{k}]' ({t['name']})"
         if t["points"] == "constant-angle" and "n" not in t:
