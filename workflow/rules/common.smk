@@ -189,7 +189,9 @@ if DYNAMICS_CASES:
 # The landing page's headline figures (RESULTS/figures/), captions from workflow/report/.
 HEADLINE_FIGURES = ["fig3_error", "fig4_error_zoom", "peers", "geometries"] + (
     ["design_points_vs_tolerance"] if config.get("design") else []
-) + (["map_convergence"] if MAP_GEOMETRIES else [])
+) + (["map_convergence"] if MAP_GEOMETRIES else []) + (
+    ["dynamics/cost"] if DYNAMICS_CASES else []  # what the table buys
+)
 
 
 def geometry_category(wildcards):

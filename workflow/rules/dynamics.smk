@@ -38,7 +38,7 @@ rule dynamics_summary:
         speedup=f"{RESULTS}/dynamics/speedup.csv",
         cost=study_report(f"{RESULTS}/figures/dynamics/cost.png", "What the table buys",
                           "cost per simulated second and trajectory error",
-                          "../report/dynamics_cost.rst"),
+                          "../report/dynamics/cost.rst"),
         response=[report(f"{RESULTS}/figures/dynamics/response_{g}_{r}.png", category="Studies",
                          subcategory="What the table buys", caption="../report/dynamics_response.rst",
                          labels={"figure": f"travel and spring force: {g}, {r}"})
