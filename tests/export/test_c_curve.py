@@ -76,9 +76,19 @@ def test_c_equals_the_vectorised_library(exported, key):
             assert np.max(np.abs(values - ref)) <= 1e-12, name
 
 
+def reference_kernel(s, x, order, frame):
+    """The reference kernel (quatspline.basis.segment.evaluate) at one time, as NAME_rate's
+    order 2 and space frame follow it (the scalar order-2 body query has its own path)."""
+    out = np.empty((1, 3))
+    s._evaluate_generic(np.array([x]), order, frame, out)
+    return out[0]
+
+
 @pytest.mark.parametrize("key", ["sedan", "design", "free"])
 def test_c_is_the_per_point_path_bit_for_bit(exported, key):
-    # Same operations in the same order, same libm (glibc's sin/cos for both here).
+    # Same operations in the same order, same libm (glibc's sin/cos for both here): the
+    # rotation and the order-1 body rate are evaluate_point's, the rest the reference
+    # kernel's (c_curve's docstring).
     pose, driver = exported[key]
     s = pose.orientation
     t = travels(s, m=400, seed=1)
@@ -86,11 +96,17 @@ def test_c_is_the_per_point_path_bit_for_bit(exported, key):
     frames = {"b": "body", "s": "space"}
     for k, x in enumerate(t.tolist()):
         assert np.array_equal(got["rotation"][1][k], s(x).as_quat()), x
-        for name in ("rate1b", "rate1s", "rate2b", "rate2s"):
-            assert np.array_equal(got[name][1][k], s(x, int(name[4]), frames[name[5]])), (name, x)
+        assert np.array_equal(got["rate1b"][1][k], s(x, 1)), x
+        for name in ("rate1s", "rate2b", "rate2s"):
+            order, frame = int(name[4]), frames[name[5]]
+            assert np.array_equal(got[name][1][k], reference_kernel(s, x, order, frame)), (name, x)
         if pose.has_position:
             for order in range(3):
                 assert np.array_equal(got[f"wc{order}"][1][k], pose.wheel_centre(x, order))
+    # the library's scalar order-2 body path (evaluate_point_jet) is other operations: the
+    # bound of the C against the vectorised library above (1e-12 of the rates' size)
+    scalar = np.array([s(x, 2) for x in t.tolist()])
+    assert np.max(np.abs(got["rate2b"][1] - scalar)) <= 1e-12 * np.max(np.abs(scalar))
 
 
 @pytest.mark.parametrize("key", ["sedan", "design", "free"])
