@@ -63,6 +63,19 @@ def version() -> str:
     return _exudyn().__version__
 
 
+def _quiet_dense(settings, exu) -> None:
+    """Write no solution, restart or sensor files, print no timing, use the dense solver.
+
+    The corner's systems are small; shared by the truth check and the dynamics model.
+    """
+    settings.solution.file.write = False  # no solution/ folder in the working directory
+    settings.solution.restart.write = False
+    settings.solution.sensors.active = False
+    settings.show.computationTime = False
+    settings.show.statistics = False
+    settings.linearSolver.solverType = exu.LinearSolverType.EXUdense
+
+
 def _exudyn():
     try:
         import exudyn
@@ -199,12 +212,7 @@ class ExudynCorner:
         st.numberOfLoadSteps = 1
         st.adaptiveStep = False
         st.verboseMode = 0
-        s.solution.file.write = False  # no solution/ folder in the working directory
-        s.solution.restart.write = False
-        s.solution.sensors.active = False
-        s.show.computationTime = False
-        s.show.statistics = False
-        s.linearSolver.solverType = exu.LinearSolverType.EXUdense
+        _quiet_dense(s, exu)
         self._settings = s
         self._design = self._coordinates()
 

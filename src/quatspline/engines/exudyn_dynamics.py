@@ -41,7 +41,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from quatspline.dynamics.simulate import Run
-from quatspline.engines.exudyn import _exudyn
+from quatspline.engines.exudyn import _exudyn, _quiet_dense
 
 __all__ = ["ExudynCornerDynamics", "massless_limit"]
 
@@ -187,12 +187,7 @@ class ExudynCornerDynamics:
         ti.generalizedAlpha.computeInitialAccelerations = True
         ti.verboseMode = 0
         ti.adaptiveStep = False
-        s.solution.file.write = False  # no solution/ folder in the working directory
-        s.solution.restart.write = False
-        s.solution.sensors.active = False
-        s.show.computationTime = False
-        s.show.statistics = False
-        s.linearSolver.solverType = exu.LinearSolverType.EXUdense
+        _quiet_dense(s, exu)
         start = _time.perf_counter()
         with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
             ok = mbs.SolveDynamic(s, solverType=exu.DynamicSolverType.GeneralizedAlpha)
