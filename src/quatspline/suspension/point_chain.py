@@ -40,6 +40,8 @@ from collections import namedtuple
 
 import numpy as np
 
+from quatspline.suspension.travel_map import hermite_inverse
+
 __all__ = ["PointJet", "PointKinematics"]
 
 #: One travel's kinematics: ``travel`` (mm), ``wheel_centre`` (mm),
@@ -234,12 +236,7 @@ class PointKinematics:
         a, b = grid[k - 1], grid[k]
         h = gg[k] - gg[k - 1]
         u = (target - gg[k - 1]) / h
-        th = (
-            (1.0 + 2.0 * u) * (1.0 - u) ** 2 * a
-            + u * (1.0 - u) ** 2 * h / dg[k - 1]
-            + u * u * (3.0 - 2.0 * u) * b
-            - u * u * (1.0 - u) * h / dg[k]
-        )
+        th = hermite_inverse(u, h, a, b, dg[k - 1], dg[k])
         return th if (math.isfinite(th) and a <= th <= b) else a + u * (b - a)
 
     def __call__(self, travel: float) -> PointJet:

@@ -17,13 +17,28 @@ import numpy as np
 from quatspline.errors import ConvergenceError
 from quatspline.suspension.closed_form import WORKING_DTYPE, ClosedFormChain
 
-__all__ = ["ChainGather", "TravelMap"]
+__all__ = ["ChainGather", "TravelMap", "hermite_inverse"]
 
 _X = WORKING_DTYPE
 _EPS = np.finfo(_X).eps
 _SCAN_STEP = np.deg2rad(0.25)
 _TABLE_SIZE = 257
 
+
+
+def hermite_inverse(u, h, a, b, da, db):
+    """The angle at fraction ``u`` of a table interval, from its ends (arrays or floats).
+
+    The interval runs from angle ``a`` to ``b`` (rad) and travel ``g_a`` to ``g_a + h``
+    (mm); ``theta(g)`` there is the cubic Hermite with values ``a, b`` and slopes
+    ``1 / g'`` (``da``, ``db``: ``dg/dtheta`` at the ends).
+    """
+    return (
+        (1.0 + 2.0 * u) * (1.0 - u) ** 2 * a
+        + u * (1.0 - u) ** 2 * h / da
+        + u * u * (3.0 - 2.0 * u) * b
+        - u * u * (1.0 - u) * h / db
+    )
 
 class TravelMap:
     """Monotone map between lower-arm angle (rad) and wheel travel (mm).
@@ -105,13 +120,7 @@ class TravelMap:
         a, b = grid[k - 1].copy(), grid[k].copy()
         h = gg[k] - gg[k - 1]
         u = (target - gg[k - 1]) / h
-        # theta(g) on [g_{k-1}, g_k]: values and slopes 1 / g' at both ends
-        th = (
-            (1.0 + 2.0 * u) * (1.0 - u) ** 2 * a
-            + u * (1.0 - u) ** 2 * h / dg[k - 1]
-            + u * u * (3.0 - 2.0 * u) * b
-            - u * u * (1.0 - u) * h / dg[k]
-        )
+        th = hermite_inverse(u, h, a, b, dg[k - 1], dg[k])
         secant = a + u * (b - a)
         th = np.where(np.isfinite(th) & (th >= a) & (th <= b), th, secant)
         return a, b, th
