@@ -96,10 +96,19 @@ class CornerParameters:
     source: str = ""
 
     def model(self):
-        """The exact suspension model of :attr:`geometry`."""
-        from quatspline.suspension import load_model
+        """The exact suspension model of :attr:`geometry` (built once per parameter set).
 
-        return load_model(self.geometry)
+        The model is read-only after construction, so the exact source, the
+        tables' corners and the Exudyn model of one parameter set share it
+        (its travel -> angle table costs ~0.2 s to build).
+        """
+        model = self.__dict__.get("_model")
+        if model is None:
+            from quatspline.suspension import load_model
+
+            model = load_model(self.geometry)
+            object.__setattr__(self, "_model", model)  # a cache, not a field
+        return model
 
     def upright_point(self, model) -> np.ndarray:
         """Design-pose position (mm) of the coil-over's upright end on ``model``'s geometry."""
