@@ -296,8 +296,15 @@ class SuspensionCorner:
         ``frame="body"``: ``w_b`` with ``dR/ds = R [w_b]x``; ``"space"``: ``R w_b``.
         """
         body = _check_frame(frame) == "body"
-        st = self.state(travel, rack)
-        return st.omega_body if body else st.omega_space
+        t, ts, rs = self._inputs(travel, rack)
+        # The order-1 chain state of the travel solve holds every term of the rate; the
+        # same operations as :meth:`state` (the same bits) without its second partials.
+        _, c = self._theta(ts, rs, state=True)
+        w = c.omega * (1.0 / c.d_wheel_center[:, 2])[:, None]  # space frame, rad/mm
+        if body:
+            w = (np.swapaxes(c.matrix, -1, -2) @ w[..., None])[..., 0]
+        w = np.asarray(w, dtype=float)
+        return w[0] if t.ndim == 0 else w
 
     def rack_angular_velocity(self, travel, rack=0.0, frame: str = "body") -> np.ndarray:
         """Exact upright angular velocity per mm of rack (travel fixed), rad/mm."""
