@@ -74,7 +74,10 @@ design:
 # tie-rod inner point moved along `rack_axis`). Every geometry must reach the whole
 # rectangle (checked before any job). results/maps/, figures map_*, bump_steer_*.
 maps:
-  # geometries: a list of `geometries` (default: all of them)
+  # Those not in `geometries` are skipped; without the key: all of `geometries`. Two corners
+  # (a double wishbone and the strut, as in `dynamics`) keep the study inside its 30 s of the
+  # 2-core run; all four: configs/runs/maps-full.yaml.
+  geometries: [hmmwv_front, bmw_e90_front]
   travel_range: [-80.0, 80.0]        # mm
   rack_range: [-60.0, 60.0]          # mm
   # exact samples, travel x rack (2 mm; configs/runs/maps-full.yaml: 201 x 121, 1 mm)

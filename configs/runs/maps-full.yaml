@@ -1,5 +1,6 @@
-# The maps study on every grid of the issue's study, 17 x 9 to 65 x 33 (an overlay: only
-# these keys replace configs/config.yaml's; the `maps` block is replaced whole).
+# The maps study on all four geometries (no `geometries` key: every one of `geometries`) and
+# every grid of the issue's study, 17 x 9 to 65 x 33 (an overlay: only these keys replace
+# configs/config.yaml's; the `maps` block is replaced whole).
 #   snakemake --cores 2 --configfile configs/runs/maps-full.yaml results/maps-full/maps/summary.csv
 run: maps-full
 maps:

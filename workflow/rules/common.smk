@@ -28,7 +28,8 @@ CASE_TABLES = ["summary", "errors", "controls", "diagnostics", "curve"]
 
 # The maps study (workflow/rules/maps.smk), when the config has a `maps:` block.
 MAPS = config.get("maps") or {}
-MAP_GEOMETRIES = list(MAPS.get("geometries", []))
+# Its geometries not in `geometries` are skipped (--config geometries=[sedan] alone).
+MAP_GEOMETRIES = [g for g in MAPS.get("geometries", []) if g in GEOMETRIES]
 MAP_GRIDS = [f"{int(a)}x{int(b)}" for a, b in MAPS.get("grids", [])]
 MAP_TABLES = ["summary", "errors", "nodes", "diagnostics", "toe"]
 MAP_FIGURE_GRID = MAP_GRIDS[len(MAP_GRIDS) // 2] if MAP_GRIDS else None  # the middle grid

@@ -167,7 +167,9 @@ properties:
         type: array
         minItems: 1
         uniqueItems: true
-        description: geometries of the maps study, each one of `geometries` (default all)
+        description: >
+          geometries of the maps study, each a geometry file; those not in `geometries` are
+          skipped (default: every one of `geometries`)
         items: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
       travel_range:
         type: array

@@ -143,7 +143,8 @@ def apply_defaults(config: dict) -> None:
     ``paper_geometry`` defaults to the first of ``geometries`` and
     ``convergence.geometry`` to ``paper_geometry``, so ``--config
     geometries=[sedan]`` alone runs the study on one geometry;
-    ``compiled_solves`` to false; ``maps.geometries`` to ``geometries``;
+    ``compiled_solves`` to false; ``maps.geometries`` to ``geometries`` (its
+    names not in ``geometries`` are skipped);
     ``dynamics.geometries`` to those of ``geometries`` with a parameter file in
     ``dynamics.parameter_dir``.
     """
@@ -371,8 +372,8 @@ def check_dynamics(config: dict, base: str | Path = ".") -> None:
 def check_maps(config: dict, base: str | Path = ".") -> None:
     """Raise ValueError naming the key if the ``maps`` block cannot run.
 
-    Checks: the ranges are ordered; every map geometry is one of
-    ``geometries`` and reaches the whole travel x rack rectangle
+    Checks: the ranges are ordered; every map geometry is a geometry file;
+    those of ``geometries`` (the others are skipped) reach the whole travel x rack rectangle
     (:meth:`~quatspline.suspension.kinematics.SuspensionCorner.reachable`,
     naming the geometry and the first point it cannot reach); every grid has
     the points each end condition and peer needs on each axis.
@@ -387,11 +388,13 @@ def check_maps(config: dict, base: str | Path = ".") -> None:
         if not lo < hi:
             raise ValueError(f"config key 'maps.{key}': need min < max, got [{lo}, {hi}]")
     for name in maps["geometries"]:
-        if name not in config["geometries"]:
-            raise ValueError(
-                f"config key 'maps.geometries': {name!r} is not one of 'geometries' "
-                f"{config['geometries']}"
-            )
+        if name not in config["geometries"]:  # skipped (`--config geometries=[sedan]` alone)
+            if not (Path(base) / geometry_path(config, name)).is_file():
+                raise ValueError(
+                    f"config key 'maps.geometries': {name!r} is neither one of 'geometries' "
+                    f"{config['geometries']} nor a geometry file {geometry_path(config, name)}"
+                )
+            continue
         reach = load_model(Path(base) / geometry_path(config, name)).reachable(
             maps["travel_range"], maps["rack_range"]
         )

@@ -92,8 +92,6 @@ config:
       - paper
     geometries:
     - hmmwv_front
-    - sedan
-    - generic
     - bmw_e90_front
     grids:
     - - 17
