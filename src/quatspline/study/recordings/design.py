@@ -165,6 +165,18 @@ the table's points, design k on lane k.
 """
 
 
+def _send_series(rec, entity: str, travel_mm: np.ndarray, values: np.ndarray) -> None:
+    """Scalars ``values`` at ``travel_mm`` on :data:`TIMELINE` (µm), as one column."""
+    import rerun as rr
+
+    um = np.round(travel_mm * 1000.0).astype(np.int64)
+    rec.send_columns(
+        entity,
+        indexes=[rr.TimeColumn(TIMELINE, sequence=um)],
+        columns=rr.Scalars.columns(scalars=values),
+    )
+
+
 def write_design_recording(path, tables: pd.DataFrame, errors: pd.DataFrame, title: str):
     """Write the recording of one geometry's table designs.
 
@@ -232,12 +244,11 @@ def write_design_recording(path, tables: pd.DataFrame, errors: pd.DataFrame, tit
             ),
             static=True,
         )
-        for x, err in zip(e.travel_mm.to_numpy(), e.err_rad.to_numpy(), strict=True):
-            rec.set_time(TIMELINE, sequence=int(round(x * 1000.0)))
-            rec.log(f"error/{ent}", rr.Scalars(np.log10(max(float(err), 10.0**_LOG_FLOOR))))
-        for x in pts.travel_mm.to_numpy():
-            rec.set_time(TIMELINE, sequence=int(round(x * 1000.0)))
-            rec.log(f"points/{ent}", rr.Scalars(float(k + 1)))
+        # One column per series (a log call per sample cost seconds per geometry).
+        err = np.log10(np.maximum(e.err_rad.to_numpy(float), 10.0**_LOG_FLOOR))
+        _send_series(rec, f"error/{ent}", e.travel_mm.to_numpy(float), err)
+        x = pts.travel_mm.to_numpy(float)
+        _send_series(rec, f"points/{ent}", x, np.full(x.size, float(k + 1)))
     for tol in sorted({t for _, _, t in designs if t is not None and t > 0}):
         ent = f"error/tolerance_{tol:.0e}".replace("+", "")
         rec.log(
