@@ -61,7 +61,14 @@ def test_table_fast_path_equals_the_vectorised_queries(s):
     arr = np.array([s] * 9)  # more than the point path's batch: the vectorised kernels
     assert _rel(_same_sign(jet.quaternion, pose(arr).as_quat()[0]), pose(arr).as_quat()[0]) < 1e-14
     assert _rel(jet.omega, pose(arr, 1)[0]) < 1e-14
-    assert _rel(jet.alpha, pose(arr, 2)[0]) < 1e-13
+    # alpha (rad/mm^2) is a sum of terms of size |omega| / h (second basis derivatives ~ 1/h^2
+    # times log steps ~ |omega| h, h the knot spacing) that cancel to ~1e-3 of it here: the two
+    # operation orders round relative to that size (measured: <= 8.5e-16 of it over 8000
+    # random travels; 6e-13 of |alpha| alone at 98.8 mm, where alpha is smallest).
+    alpha, omega = pose(arr, 2)[0], np.asarray(jet.omega)
+    h = float(np.min(np.diff(pose.times)))
+    scale = float(np.max(np.abs(alpha))) + float(np.sqrt(omega @ omega)) / h
+    assert np.max(np.abs(np.asarray(jet.alpha) - alpha)) <= 1e-14 * scale
     for k, got in enumerate((jet.wheel_centre, jet.velocity, jet.acceleration)):
         assert _rel(got, pose.wheel_centre(arr, k)[0]) < 1e-14
     # and the spline's scalar order-2 query is that path
