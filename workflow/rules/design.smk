@@ -19,6 +19,7 @@ rule design:
         bench("design", "geometry")
     log:
         f"{LOGS}/design/{{geometry}}.log",
+    priority: 3  # the longest jobs first (and the dynamics study's tables): the run packs better
     resources:
         mem_mb=1000,
         runtime=10,

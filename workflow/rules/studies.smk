@@ -41,6 +41,7 @@ rule robustness:
         bench("robustness")
     log:
         f"{LOGS}/studies/robustness.log",
+    priority: 3  # the longest single job: first, beside the design jobs
     resources:
         mem_mb=2000,
         runtime=10,
