@@ -20,9 +20,11 @@ report: "workflow/report/workflow.rst"
 
 
 # Numeric strings from --config coerced, one short message per bad key, defaults filled in,
-# checks beyond the schema; CONFIG_OVERRIDES = keys that differ from configs/config.yaml.
+# checks beyond the schema (not again in a cluster job's own process: the main process ran
+# them on the same config); CONFIG_OVERRIDES = keys that differ from configs/config.yaml.
 CONFIG_OVERRIDES = prepare_config(
-    config, f"{workflow.basedir}/workflow/schemas/config.schema.yaml", "configs/config.yaml"
+    config, f"{workflow.basedir}/workflow/schemas/config.schema.yaml", "configs/config.yaml",
+    check=not workflow.remote_exec,
 )
 validate(config, "workflow/schemas/config.schema.yaml")
 # Every job inherits the solve path (quatspline.fit.compiled reads this variable); a write,

@@ -50,3 +50,19 @@ def test_only_the_map_geometries_in_geometries_get_jobs(tmp_path):
     alone = make_workdir(tmp_path / "one", geometries=["sedan"], run="one")
     proc = snakemake("--cores", "1", "-n", cwd=alone)
     assert "rule map_fit:" not in proc.stdout and "results/one/summary.csv" in proc.stdout
+
+
+def test_a_cluster_jobs_own_process_does_not_check_again():
+    # The Snakefile passes check=not workflow.remote_exec: the main process checked the config.
+    from quatspline.study.config import prepare_config
+
+    def bad():
+        cfg = yaml.safe_load((REPO / "configs" / "config.yaml").read_text())
+        cfg["run"] = "x"
+        cfg["maps"]["geometries"] = ["hmmwv_front", "nope"]
+        return cfg
+
+    default = REPO / "configs" / "config.yaml"
+    with pytest.raises(ValueError, match="'nope' is neither one of 'geometries'"):
+        prepare_config(bad(), SCHEMA, default)
+    assert "maps.geometries" in prepare_config(bad(), SCHEMA, default, check=False)

@@ -140,13 +140,11 @@ def check_schema(config: dict, schema_path) -> None:
 def apply_defaults(config: dict) -> None:
     """Fill in the keys that follow from others, in place.
 
-    ``paper_geometry`` defaults to the first of ``geometries`` and
-    ``convergence.geometry`` to ``paper_geometry``, so ``--config
-    geometries=[sedan]`` alone runs the study on one geometry;
-    ``compiled_solves`` to false; ``maps.geometries`` to ``geometries`` (its
-    names not in ``geometries`` are skipped);
-    ``dynamics.geometries`` to those of ``geometries`` with a parameter file in
-    ``dynamics.parameter_dir``.
+    ``paper_geometry`` defaults to the first of ``geometries`` and ``convergence.geometry``
+    to ``paper_geometry``, so ``--config geometries=[sedan]`` alone runs the study on one
+    geometry; ``compiled_solves`` to false; ``maps.geometries`` to ``geometries`` (names
+    not in ``geometries`` are skipped); ``dynamics.geometries`` to those of ``geometries``
+    with a parameter file in ``dynamics.parameter_dir``.
     """
     config.setdefault("paper_geometry", config["geometries"][0])
     if config.get("maps"):
@@ -190,18 +188,20 @@ def check_run(config: dict, default: dict) -> dict:
     return diff
 
 
-def prepare_config(config: dict, schema_path, default_configfile) -> dict:
+def prepare_config(config: dict, schema_path, default_configfile, check: bool = True) -> dict:
     """Coerce, check against the schema, fill defaults, check; returns the overrides.
 
     Everything the Snakefile does to the config before any rule is defined:
     :func:`coerce_config`, :func:`check_schema`, :func:`apply_defaults`,
     :func:`check_config` and :func:`check_run` (against ``default_configfile``
-    with the same defaults applied).
+    with the same defaults applied); ``check=False`` skips :func:`check_config` (~2 s)
+    in a cluster job's own process, whose main process checked the same config.
     """
     coerce_config(config, schema_path)
     check_schema(config, schema_path)
     apply_defaults(config)
-    check_config(config)
+    if check:
+        check_config(config)
     default = _load_yaml(default_configfile)
     apply_defaults(default)
     return check_run(config, default)
