@@ -2,7 +2,8 @@
 
 The Snakefile validates the config against ``workflow/schemas/config.schema.yaml``
 first, then calls :func:`check_config`, so an invalid config stops before any
-job runs with a ValueError naming the key.
+job runs with a ValueError naming the key. Its length: every check beyond the
+schema, one function per config block, in one place.
 """
 
 from __future__ import annotations
@@ -254,6 +255,7 @@ def check_config(config: dict, base: str | Path = ".") -> None:
             f"config key 'convergence.geometry': {config['convergence']['geometry']!r} is not "
             f"one of 'geometries' {config['geometries']}"
         )
+    models = {}  # loaded once: check_maps asks for some of them again
     for name in config["geometries"]:
         path = base / geometry_path(config, name)
         if not path.is_file():
@@ -265,7 +267,7 @@ def check_config(config: dict, base: str | Path = ".") -> None:
                 f"makes it {name!r}; the pipeline names a geometry by its file, so make them equal"
             )
         try:
-            model = load_model(path)
+            model = models[name] = load_model(path)
         except ValueError as exc:
             raise ValueError(f"config key 'geometries': geometry {name!r}: {exc}") from exc
         tmin, tmax = model.travel_limits()
@@ -299,7 +301,7 @@ def check_config(config: dict, base: str | Path = ".") -> None:
             f"n = {min(config['n_points'])}"
         )
     check_tables(config, base)
-    check_maps(config, base)
+    check_maps(config, base, models)
     check_dynamics(config, base)
 
 
@@ -369,14 +371,15 @@ def check_dynamics(config: dict, base: str | Path = ".") -> None:
             )
 
 
-def check_maps(config: dict, base: str | Path = ".") -> None:
+def check_maps(config: dict, base: str | Path = ".", models=None) -> None:
     """Raise ValueError naming the key if the ``maps`` block cannot run.
 
     Checks: the ranges are ordered; every map geometry is a geometry file;
     those of ``geometries`` (the others are skipped) reach the whole travel x rack rectangle
     (:meth:`~quatspline.suspension.kinematics.SuspensionCorner.reachable`,
     naming the geometry and the first point it cannot reach); every grid has
-    the points each end condition and peer needs on each axis.
+    the points each end condition and peer needs on each axis. ``models``: the
+    geometries' models by name, where already loaded.
     """
     from quatspline.suspension import load_model
 
@@ -395,9 +398,8 @@ def check_maps(config: dict, base: str | Path = ".") -> None:
                     f"{config['geometries']} nor a geometry file {geometry_path(config, name)}"
                 )
             continue
-        reach = load_model(Path(base) / geometry_path(config, name)).reachable(
-            maps["travel_range"], maps["rack_range"]
-        )
+        model = (models or {}).get(name) or load_model(Path(base) / geometry_path(config, name))
+        reach = model.reachable(maps["travel_range"], maps["rack_range"])
         if not reach:
             t, r = reach.where
             raise ValueError(

@@ -25,7 +25,6 @@ _SCAN_STEP = np.deg2rad(0.25)
 _TABLE_SIZE = 257
 
 
-
 def hermite_inverse(u, h, a, b, da, db):
     """The angle at fraction ``u`` of a table interval, from its ends (arrays or floats).
 
@@ -39,6 +38,7 @@ def hermite_inverse(u, h, a, b, da, db):
         + u * u * (3.0 - 2.0 * u) * b
         - u * u * (1.0 - u) * h / db
     )
+
 
 class TravelMap:
     """Monotone map between lower-arm angle (rad) and wheel travel (mm).
