@@ -6,6 +6,7 @@ Designer (no cache carried over).
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from quatspline.design import Designer, design_table
@@ -43,3 +44,19 @@ def test_bench_design_one(benchmark, strategy, boundary, rounds):
     method = f"{strategy} {boundary}, tol 1e-07"
     benchmark.extra_info.update(kind="design", method=method, n=len(table.travel))
     assert table.max_error <= 1e-7
+
+
+@pytest.mark.parametrize("method", ["angular_velocity", "state().omega_body"])
+def test_bench_exact_angular_velocity(benchmark, method):
+    # The exact body rate at 5 travels, as the constant-angle placement asks for it: the
+    # travel solve's order-1 state against the full state (three order-2 evaluations).
+    travel = np.linspace(-80.0, 80.0, 5)
+    f = (
+        MODEL.angular_velocity
+        if method == "angular_velocity"
+        else (lambda t: MODEL.state(t).omega_body)
+    )
+    benchmark.group = "exact angular_velocity n=5"
+    benchmark.extra_info.update(kind="exact angular_velocity", method=method, n=5)
+    w = benchmark(f, travel)
+    assert np.array_equal(w, MODEL.state(travel).omega_body)
