@@ -46,8 +46,10 @@ def maps_section(summary: pd.DataFrame, geometry: str) -> tuple[str, pd.DataFram
     grids = sorted(summary.grid.unique(), key=_grid_nodes)
     middle = grids[len(grids) // 2]
     shown = summary[(summary.geometry == geometry) & (summary.grid == middle)]
+    names = ", ".join(dict.fromkeys(summary.geometry))
     intro = (
-        "Travel x rack maps of every geometry (`quatspline.QuaternionSurface`, a curve of "
+        f"Travel x rack maps of {names} (the config's `maps.geometries`; "
+        "`quatspline.QuaternionSurface`, a curve of "
         "curves, against the interpolants simulators use on the same grid), measured on the "
         "exact steered truth (its Exudyn check: results/maps/{geometry}/truth_check.csv). "
         "The not-a-knot surface against bilinear slerp, worst over the geometries: "
