@@ -155,6 +155,34 @@ def test_steered_solve_gathers_the_state_at_its_rack(any_model):
     np.testing.assert_array_equal(state.wheel_center, again.wheel_center)
 
 
+@settings(max_examples=25, deadline=None)
+@given(
+    travel=st.lists(st.floats(-80.0, 80.0), min_size=1, max_size=9),
+    rack=st.sampled_from([0.0, -20.0, 7.5]),
+)
+def test_rotation_is_the_pose_rotation_bit_for_bit(all_models, travel, rack):
+    # rotation() gathers only the quaternion of the same travel solve as pose()
+    for model in all_models.values():
+        np.testing.assert_array_equal(
+            model.rotation(travel, rack).as_quat(), model.pose(travel, rack).rotation.as_quat()
+        )
+        one = model.rotation(travel[0], rack)
+        assert one.single
+        np.testing.assert_array_equal(one.as_quat(), model.pose(travel[0], rack).rotation.as_quat())
+    with pytest.raises(ValueError, match=r"travel 600\.0 mm is outside the reachable range"):
+        all_models["hmmwv_front"].rotation(600.0)
+
+
+def test_gathered_fields_are_the_requested_ones(hmmwv):
+    t = np.linspace(-80, 80, 17)
+    _, full = hmmwv._map.theta(t, chain=True)
+    _, only = hmmwv._map.theta(t, chain=True, fields=("quat", "theta"))
+    assert set(vars(only)) == {"quat", "theta"}
+    np.testing.assert_array_equal(only.quat, full.quat)
+    _, empty = hmmwv._map.theta(np.array([]), chain=True, fields=("quat",))
+    assert set(vars(empty)) == {"quat"} and empty.quat.shape == (0, 4)
+
+
 def _geom_with(g, **points):
     from quatspline.suspension import Geometry
 

@@ -64,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
 
     model = _model(args.geometry)
     table = design_table(
-        lambda t: model.pose(t).rotation,
+        model.rotation,
         tuple(args.range),
         args.tol,
         strategy=args.strategy,

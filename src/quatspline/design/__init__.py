@@ -4,7 +4,7 @@
 >>> table = design_table(source, (t0, t1), tol)  # doctest: +SKIP
 
 ``source(travel) -> Rotation`` is the exact orientation against travel (mm),
-e.g. ``lambda t: model.pose(t).rotation`` for a suspension model. The result
+e.g. ``model.rotation`` for a suspension model. The result
 is the smallest table (``n`` points, both range ends included) whose
 :class:`~quatspline.QuaternionBSpline` stays within ``tol`` rad of the source
 everywhere on the range, with the maximum error *certified* interval by

@@ -523,7 +523,7 @@ def design_map(source, travel_range, rack_range, tol, placement="auto",
     ----------
     source : callable
         ``source(travel, rack) -> Rotation`` for two 1-D arrays of equal
-        length (mm), e.g. ``lambda t, r: model.pose(t, r).rotation``; arrays of
+        length (mm), e.g. ``model.rotation``; arrays of
         scalar-last quaternions ``(N, 4)`` are accepted too. It is called once
         per grid or sample set, never per point.
     travel_range, rack_range : (float, float)

@@ -3,7 +3,7 @@
 A *source* is any callable mapping a 1-D array of travels (mm) to the
 orientations there: a :class:`scipy.spatial.transform.Rotation` of the same
 length, or an array of scalar-last quaternions ``(x, y, z, w)`` of shape
-``(N, 4)``. For a suspension model: ``lambda t: model.pose(t).rotation``.
+``(N, 4)``. For a suspension model: ``model.rotation``.
 """
 
 from __future__ import annotations

@@ -111,7 +111,7 @@ class Designer:
     ----------
     source : callable
         ``source(travel) -> Rotation`` (or ``(N, 4)`` scalar-last quaternions),
-        travel a 1-D array in mm; e.g. ``lambda t: model.pose(t).rotation``.
+        travel a 1-D array in mm; e.g. ``model.rotation``.
     travel_range : (float, float)
         ``(t0, t1)`` in mm.
     rate : callable, optional
@@ -318,7 +318,7 @@ def design_table(
     ----------
     source : callable
         ``source(travel) -> Rotation`` for a 1-D travel array (mm), e.g.
-        ``lambda t: model.pose(t).rotation``; scalar-last ``(N, 4)``
+        ``model.rotation``; scalar-last ``(N, 4)``
         quaternion arrays are accepted too.
     travel_range : (float, float)
         ``(t0, t1)`` in mm; both are table points.

@@ -207,8 +207,8 @@ class SuspensionCorner:
             ) from None
         return t, np.atleast_1d(t).astype(float), np.atleast_1d(r).astype(float)
 
-    def _theta(self, ts, rs, state=False):
-        return steering.solve_theta(self._chain, self._map, ts, rs, state=state)
+    def _theta(self, ts, rs, state=False, fields=None):
+        return steering.solve_theta(self._chain, self._map, ts, rs, state=state, fields=fields)
 
     def lower_arm_angle(self, travel, rack=0.0) -> np.ndarray:
         """Lower-arm angle in rad (right-handed about rear -> front pivot axis) at ``travel`` mm."""
@@ -261,6 +261,18 @@ class SuspensionCorner:
         t, ts, rs = self._inputs(travel, rack)
         _, c = self._theta(ts, rs, state=True)
         return self._finish(t, Pose, self._pose_from_chain(ts, c, rs), {})
+
+    def rotation(self, travel, rack=0.0) -> Rotation:
+        """Upright orientation at ``travel`` and ``rack`` (mm): ``pose(travel, rack).rotation``.
+
+        The same numbers as :meth:`pose`, without its wheel centre and
+        hardpoints: the orientation source of a table design or a truth check.
+        A scalar pair gives a single rotation.
+        """
+        t, ts, rs = self._inputs(travel, rack)
+        _, c = self._theta(ts, rs, state=True, fields=("quat",))
+        r = Rotation.from_quat(c.quat.astype(float))
+        return r[0] if t.ndim == 0 else r
 
     def _pose_from_chain(self, ts, c, rs) -> dict:
         pts = {}

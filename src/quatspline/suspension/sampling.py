@@ -225,7 +225,7 @@ def constant_angle_travel(
     if n == 2:
         return np.array([lo, hi])
     fine = np.linspace(lo, hi, max(2001, 20 * n))
-    cum = np.concatenate([[0.0], np.cumsum(successive_angles(model.pose(fine).rotation))])
+    cum = np.concatenate([[0.0], np.cumsum(successive_angles(model.rotation(fine)))])
     t = np.interp(np.linspace(0.0, cum[-1], n), cum, fine)
     t[0], t[-1] = lo, hi
     history = []

@@ -42,7 +42,7 @@ _EPS = np.finfo(_X).eps
 _MAX_ITER = 60
 
 
-def solve_theta(chain, travel_map, travel, rack, state: bool = False):
+def solve_theta(chain, travel_map, travel, rack, state: bool = False, fields=None):
     """Lower-arm angles (working precision) where ``S(theta, rack) = travel``.
 
     ``travel``, ``rack`` (n,) mm. Where every rack is 0 this is the
@@ -51,7 +51,8 @@ def solve_theta(chain, travel_map, travel, rack, state: bool = False):
     a step is below ``4 eps max(1, |theta|)`` (the angle returned is the
     iterate evaluated last, within working precision of the root).
     ``state=True`` returns ``(theta, chain state)``: the chain's order-1 state
-    at those angles and racks, gathered from the iterations.
+    at those angles and racks, gathered from the iterations (only ``fields``,
+    names, if given).
 
     Raises
     ------
@@ -62,11 +63,11 @@ def solve_theta(chain, travel_map, travel, rack, state: bool = False):
     travel = np.asarray(travel, dtype=float)
     rack = np.asarray(rack, dtype=float)
     if not np.any(rack):
-        return travel_map.theta(travel, chain=state)
+        return travel_map.theta(travel, chain=state, fields=fields)
     gather = None
     if state:  # the un-steered points keep their state from the un-steered solve
-        th, flat = travel_map.theta(travel, chain=True)
-        gather = ChainGather(th.size)
+        th, flat = travel_map.theta(travel, chain=True, fields=fields)
+        gather = ChainGather(th.size, fields)
         gather.put(np.arange(th.size), np.ones(th.size, dtype=bool), flat)
     else:
         th = travel_map.theta(travel)

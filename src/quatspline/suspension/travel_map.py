@@ -125,7 +125,7 @@ class TravelMap:
         th = np.where(np.isfinite(th) & (th >= a) & (th <= b), th, secant)
         return a, b, th
 
-    def theta(self, travel: np.ndarray, max_iter: int = 200, chain: bool = False):
+    def theta(self, travel: np.ndarray, max_iter: int = 200, chain: bool = False, fields=None):
         """Lower-arm angle (rad, working precision) at travels (mm) inside :attr:`travel_limits`.
 
         Newton steps on ``s(theta) - travel`` with the exact ``ds/dtheta`` from
@@ -139,7 +139,8 @@ class TravelMap:
 
         ``chain=True`` returns ``(theta, state)``: the chain's order-1 state at
         those angles (:meth:`ClosedFormChain.evaluate` fields), gathered from
-        the Newton iterations, so a caller needs no further evaluation.
+        the Newton iterations, so a caller needs no further evaluation;
+        ``fields`` (names) keeps only those fields of it (None: all).
 
         Raises
         ------
@@ -150,8 +151,8 @@ class TravelMap:
         target = np.clip(self.direction * np.asarray(travel, dtype=_X), *self._g_grid[[0, -1]])
         a, b, th = self._start(target)
         if chain and th.size == 0:
-            return th, self.chain.evaluate(th, order=1)
-        gather = ChainGather(th.size) if chain else None
+            return th, ChainGather.select(self.chain.evaluate(th, order=1), fields)
+        gather = ChainGather(th.size, fields) if chain else None
         active = np.arange(th.size)
         for _ in range(max_iter):
             if active.size == 0:
@@ -186,15 +187,27 @@ class ChainGather:
     ----------
     n : int
         Number of points.
+    fields : sequence of str, optional
+        The state fields to keep (None: every per-point field).
     """
 
-    def __init__(self, n: int):
+    def __init__(self, n: int, fields=None):
         self.n, self._fields = n, {}
+        self._keep = None if fields is None else frozenset(fields)
+
+    @staticmethod
+    def select(state, fields) -> SimpleNamespace:
+        """``state`` with only ``fields`` (None: unchanged)."""
+        if fields is None:
+            return state
+        return SimpleNamespace(**{k: v for k, v in vars(state).items() if k in fields})
 
     def put(self, active: np.ndarray, done: np.ndarray, state) -> None:
         """Keep the rows of ``state`` (evaluated at points ``active``) where ``done``."""
         rows = active[done]
         for name, value in vars(state).items():
+            if self._keep is not None and name not in self._keep:
+                continue
             if isinstance(value, np.ndarray) and value.shape[:1] == active.shape:
                 if name not in self._fields:
                     self._fields[name] = np.empty((self.n, *value.shape[1:]), dtype=value.dtype)

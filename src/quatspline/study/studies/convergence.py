@@ -159,13 +159,13 @@ def convergence_table(
     """
     lo, hi = (float(x) for x in travel_range)
     samples = np.linspace(lo, hi, n_samples)
-    truth = model.pose(samples).rotation
+    truth = model.rotation(samples)
     core = np.abs(samples - 0.5 * (lo + hi)) <= 0.25 * (hi - lo)
     pairs = _method_pairs(methods)
     rows = []
     for n in ns:
         travel = data_travel(model, int(n), (lo, hi), sampling)
-        data = model.pose(travel).rotation
+        data = model.rotation(travel)
         mask = interior_mask(samples, travel, *interior)
         spacing = mean_spacing_angle(data)
         for method, boundary in pairs:

@@ -66,7 +66,7 @@ def design_study(
 
     model = _model(geometry_yaml)
     designer = Designer(
-        lambda t: model.pose(t).rotation,
+        model.rotation,
         travel_range,
         rate=model.angular_velocity,
         max_n=int(max_n),

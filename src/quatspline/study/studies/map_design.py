@@ -30,13 +30,10 @@ def map_design_study(model, geometry: str, travel_range, rack_range, tolerances)
     """One row per (tolerance, design) of :data:`MAP_DESIGNS`, columns :data:`DESIGN_COLUMNS`."""
     from quatspline.design import design_map
 
-    def source(t, r):
-        return model.pose(t, r).rotation
-
     rows = []
     for tol in sorted(float(x) for x in tolerances):
         for method, placement, boundary in MAP_DESIGNS:
-            d = design_map(source, travel_range, rack_range, tol, placement=placement,
+            d = design_map(model.rotation, travel_range, rack_range, tol, placement=placement,
                            boundary=boundary)  # fmt: skip
             rows.append({
                 "geometry": geometry, "tol_rad": tol, "method": method,
