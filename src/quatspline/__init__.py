@@ -10,9 +10,6 @@ Conventions used throughout the package:
 """
 
 from quatspline.errors import ConvergenceError, CurveWarning
-from quatspline.metrics import angle_between, rotation_angle, successive_angles
-from quatspline.spline import QuaternionBSpline
-from quatspline.surface import QuaternionSurface
 
 __all__ = [
     "ConvergenceError",
@@ -24,3 +21,25 @@ __all__ = [
     "successive_angles",
 ]
 __version__ = "0.1.0"
+
+
+def __getattr__(name):
+    # The curves and metrics load on first use, so that ``import quatspline.study.steps``
+    # (every pipeline job) does not pay for scipy unless its step needs it. The imports
+    # are written out: the study's source graph (quatspline.study.sources) reads them.
+    if name == "QuaternionBSpline":
+        from quatspline.spline import QuaternionBSpline as value
+    elif name == "QuaternionSurface":
+        from quatspline.surface import QuaternionSurface as value
+    elif name in ("angle_between", "rotation_angle", "successive_angles"):
+        from quatspline import metrics
+
+        value = getattr(metrics, name)
+    else:
+        raise AttributeError(f"module 'quatspline' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

@@ -201,6 +201,8 @@ def collect_summary(case_summaries, out_csv):
 
 def environment(out_json):
     """Versions of the interpreter and the study's libraries (and matplotlib's FreeType)."""
+    import importlib.metadata
+
     import matplotlib
     import matplotlib.ft2font
     import numpy
@@ -216,17 +218,12 @@ def environment(out_json):
         "matplotlib": matplotlib.__version__,
         "freetype": matplotlib.ft2font.__freetype_version__,
     }
-    for mod, name in (
-        ("snakemake", "snakemake"),
-        ("rerun", "rerun-sdk"),
-        ("quaternion", "numpy-quaternion"),
-        ("exudyn", "exudyn"),
-        ("numba", "numba"),
-        ("quatspline", "quatspline"),
-    ):
+    # The installed distributions' versions, read without importing them (exudyn, numba
+    # and rerun would take seconds to import).
+    for name in ("snakemake", "rerun-sdk", "numpy-quaternion", "exudyn", "numba", "quatspline"):
         try:
-            versions[name] = __import__(mod).__version__
-        except ImportError:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
             versions[name] = None
     from quatspline.fit import compiled
     from quatspline.suspension import EXTENDED
