@@ -25,12 +25,16 @@ __all__ = [
     "arc_distance",
     "arc_distance_point",
     "curve_swing",
+    "refine_swing",
     "rotation_angle",
     "successive_angles",
 ]
 
 #: Samples per data interval of :func:`curve_swing` (the interval's ends excluded).
 SWING_SAMPLES = 16
+_SWING_REFINE = 0.8  # sampled peaks at least this fraction of the largest are refined
+_SWING_ZOOM = 8  # points per bracket and round of the refinement
+_SWING_XTOL = 1e-6  # stop when every bracket is below this fraction of its interval
 
 
 def rotation_angle(quat_xyzw: np.ndarray) -> np.ndarray:
@@ -170,11 +174,15 @@ def curve_swing(times, data_xyzw, curve, samples: int = SWING_SAMPLES) -> tuple[
     """Largest :func:`arc_distance` of a curve from its data arcs, and its interval.
 
     The curve is sampled at ``samples - 1`` evenly spaced interior points of
-    every data interval ``[T_i, T_{i+1}]`` (at the data it is 0). The estimate
-    is a lower bound of the true maximum; where the swing peaks inside an
-    interval it misses it by at most ``|f''| (h / 2 samples)^2 / 2`` (``f``
-    the distance along the interval of length ``h``): on random curves the
-    16-sample estimate is within 1 % of a 32 times denser sampling (tested).
+    every data interval ``[T_i, T_{i+1}]`` (at the data it is 0); every local
+    maximum of the samples at least 0.8 of the largest is then refined by
+    bounded maximisation on the bracket of its two neighbouring samples
+    (:func:`refine_swing`). The result is the distance at a point of the
+    curve, so a lower bound of the true maximum; a peak the samples resolve is
+    located to 1e-6 / 9 of its interval. The swing often peaks at a kink
+    (where the nearest arc point reaches an end of the arc), which it then
+    misses by its slope times that. Tested within 0.1 % of a 32 times denser
+    sampling on random curves; the samples alone can miss a kink by several %.
 
     Parameters
     ----------
@@ -201,6 +209,69 @@ def curve_swing(times, data_xyzw, curve, samples: int = SWING_SAMPLES) -> tuple[
     tq = (t[:-1, None] + u[None, :] * np.diff(t)[:, None]).ravel()
     q = np.asarray(curve(tq), dtype=float).reshape(t.size - 1, samples - 1, 4)
     dist = arc_distance(q, data[:-1, None, :], data[1:, None, :])
-    per_interval = np.max(dist, axis=1)
-    worst = int(np.argmax(per_interval))
-    return float(per_interval[worst]), worst
+    h = np.diff(t)
+
+    def distance(rows, uu):
+        tt = (t[rows, None] + uu * h[rows, None]).ravel()
+        qq = np.asarray(curve(tt), dtype=float).reshape(*uu.shape, 4)
+        return arc_distance(qq, data[rows, None, :], data[rows + 1, None, :])
+
+    value, row = refine_swing(dist, distance)
+    return value, row
+
+
+def refine_swing(sampled, distance) -> tuple[float, int]:
+    """Largest swing of a curve from its per-interval samples, the peaks refined.
+
+    Every local maximum of ``[0, sampled[i], 0]`` (the swing vanishes at the
+    data) whose value is at least 0.8 of the largest sample is refined on the
+    bracket ``[u_{j-1}, u_{j+1}]`` of its neighbours: 8 evenly spaced points
+    per bracket and round (all brackets in one call of ``distance``), the
+    bracket shrunk to one spacing either side of the best point so far, until
+    every bracket is below 1e-6 of its interval (8 rounds from 16 samples).
+    :func:`quatspline.design.certify.certify_max_error` locates a table's error
+    the same way, to 1e-3: its errors are smooth humps, a swing's maximum is
+    often a kink, whose value converges only linearly with the bracket.
+
+    Parameters
+    ----------
+    sampled : ndarray, shape (m, s)
+        Swing (rad) at the interior points ``u = j / (s + 1)``, ``j = 1..s``, of
+        each of ``m`` intervals.
+    distance : callable
+        ``distance(rows, u) -> (k, z)`` swing (rad) of intervals ``rows`` (k,)
+        at interval fractions ``u`` (k, z) in [0, 1].
+
+    Returns
+    -------
+    swing : float
+        Rad.
+    interval : int
+        Row of ``sampled`` where it is largest.
+    """
+    m, count = sampled.shape
+    top = float(sampled.max()) if sampled.size else 0.0
+    interval_max = sampled.max(axis=1) if count else np.zeros(m)
+    best_row = int(np.argmax(interval_max)) if m else 0
+    if not top > 0.0:
+        return top, best_row
+    padded = np.pad(sampled, ((0, 0), (1, 1)))
+    core = padded[:, 1:-1]
+    peak = (core >= padded[:, :-2]) & (core >= padded[:, 2:]) & (core >= _SWING_REFINE * top)
+    rows, cols = np.nonzero(peak)
+    ue = np.arange(count + 2) / (count + 1)
+    lo, hi = ue[cols], ue[cols + 2]
+    found, found_u = core[rows, cols], ue[cols + 1]
+    zoom = np.arange(1, _SWING_ZOOM + 1) / (_SWING_ZOOM + 1)
+    while float(np.max(hi - lo)) > _SWING_XTOL:
+        uu = lo[:, None] + (hi - lo)[:, None] * zoom[None, :]
+        e = np.asarray(distance(rows, uu), dtype=float).reshape(uu.shape)
+        j = np.argmax(e, axis=1)
+        k = np.arange(j.size)
+        better = e[k, j] > found
+        found = np.where(better, e[k, j], found)
+        found_u = np.where(better, uu[k, j], found_u)
+        step = (hi - lo) / (_SWING_ZOOM + 1)
+        lo, hi = np.maximum(found_u - step, lo), np.minimum(found_u + step, hi)
+    k = int(np.argmax(found))
+    return float(found[k]), int(rows[k])

@@ -36,6 +36,31 @@ def _curve(s):
     return lambda tq: s(tq).as_quat()
 
 
+def _sampled_swing(t, data, curve, samples):
+    """Largest arc distance at ``samples - 1`` evenly spaced interior points per interval."""
+    u = np.arange(1, samples) / samples
+    tq = t[:-1, None] + u[None, :] * np.diff(t)[:, None]
+    q = curve(tq.ravel()).reshape(t.size - 1, samples - 1, 4)
+    return float(np.max(arc_distance(q, data[:-1, None, :], data[1:, None, :])))
+
+
+def test_refined_swing_finds_the_peak_the_samples_miss():
+    # The hypothesis-found curve whose 16 samples are 5.6 % below the dense maximum.
+    t, r = synthetic_path(5, 1.5, 5.0, 0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CurveWarning)
+        s = QuaternionBSpline(t, r, boundary="not-a-knot")
+    coarse = _sampled_swing(t, s._data, _curve(s), SWING_SAMPLES)
+    # Its peak is a kink in interval 3 (slopes ~6 rad per unit of the interval on both
+    # sides): 200 000 samples there are within ~3e-5 rad of it, and never above.
+    u = np.linspace(0.0, 1.0, 200_001)
+    q = s(t[3] + u * (t[4] - t[3])).as_quat()
+    fine = float(np.max(arc_distance(q, s._data[3], s._data[4])))
+    assert fine - coarse > 0.05 * fine
+    assert s._swing[1] == 3
+    assert fine - 1e-4 <= s.max_swing <= fine + 1e-5
+
+
 @given(
     n=st.integers(3, 12),
     seed=st.integers(0, 10**6),
@@ -53,10 +78,13 @@ def test_max_swing_matches_a_dense_sampling(n, seed, step, ratio, boundary):
             s = QuaternionBSpline(t, r, boundary=boundary)
         except ConvergenceError:
             return
-    dense, _ = curve_swing(t, s._data, _curve(s), samples=32 * SWING_SAMPLES)
-    # The estimate's samples are among the dense ones: never above; within 1 %.
-    assert s.max_swing <= dense + 1e-12
-    assert dense - s.max_swing <= 0.01 * dense + 1e-12
+    coarse = _sampled_swing(t, s._data, _curve(s), SWING_SAMPLES)
+    dense = _sampled_swing(t, s._data, _curve(s), 32 * SWING_SAMPLES)
+    # Refining only adds points: never below its own samples. The dense samples miss a
+    # peak by ~1/1000 of what 16 samples miss (quadratic in the spacing; the 16 alone
+    # were measured 5.6 % low), so 0.1 % tests the refinement, from both sides.
+    assert s.max_swing >= coarse
+    assert abs(dense - s.max_swing) <= 1e-3 * dense + 1e-12
     assert s.max_swing <= float(np.max(swing_bounds(s._coeffs, s._links))) + 1e-12
 
 
