@@ -29,7 +29,6 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from quatspline.metrics import angle_between
 from quatspline.pose import PoseSpline
@@ -198,6 +197,8 @@ def _order(d1: float, d2: float, r1: float, r2: float) -> float:
         return lo
     if fhi <= 0.0:
         return hi
+    from scipy.optimize import brentq  # here: scipy.optimize takes ~0.5 s to import
+
     return float(brentq(f, lo, hi, xtol=1e-12))
 
 
