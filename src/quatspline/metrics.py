@@ -220,7 +220,7 @@ def curve_swing(times, data_xyzw, curve, samples: int = SWING_SAMPLES) -> tuple[
     return value, row
 
 
-def refine_swing(sampled, distance) -> tuple[float, int]:
+def refine_swing(sampled, distance, floor: float = 0.0) -> tuple[float, int]:
     """Largest swing of a curve from its per-interval samples, the peaks refined.
 
     Every local maximum of ``[0, sampled[i], 0]`` (the swing vanishes at the
@@ -241,6 +241,9 @@ def refine_swing(sampled, distance) -> tuple[float, int]:
     distance : callable
         ``distance(rows, u) -> (k, z)`` swing (rad) of intervals ``rows`` (k,)
         at interval fractions ``u`` (k, z) in [0, 1].
+    floor : float
+        Peaks below 0.8 of this (rad) are not refined either: a check whether
+        the swing exceeds a limit refines only near or above it.
 
     Returns
     -------
@@ -257,8 +260,11 @@ def refine_swing(sampled, distance) -> tuple[float, int]:
         return top, best_row
     padded = np.pad(sampled, ((0, 0), (1, 1)))
     core = padded[:, 1:-1]
-    peak = (core >= padded[:, :-2]) & (core >= padded[:, 2:]) & (core >= _SWING_REFINE * top)
+    low = _SWING_REFINE * max(top, float(floor))
+    peak = (core >= padded[:, :-2]) & (core >= padded[:, 2:]) & (core >= low)
     rows, cols = np.nonzero(peak)
+    if rows.size == 0:  # all below the floor: the samples' maximum
+        return top, best_row
     ue = np.arange(count + 2) / (count + 1)
     lo, hi = ue[cols], ue[cols + 2]
     found, found_u = core[rows, cols], ue[cols + 1]

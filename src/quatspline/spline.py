@@ -151,10 +151,10 @@ class QuaternionBSpline:
         of the shortest arc joining that interval's two data rotations
         (:func:`quatspline.metrics.curve_swing`; 15 samples per interval, the
         peaks refined by bounded maximisation: within 0.1 % of the true
-        maximum on random curves, a lower bound). A tame fit of smooth data swings by a small fraction of its
-        data steps; a fit that swings by more than max(10 degrees, half the
-        largest data step) comes with a :class:`~quatspline.CurveWarning`
-        naming the interval.
+        maximum on random curves, a lower bound). A tame fit of smooth data
+        swings by a small fraction of its data steps; a fit that swings by
+        more than max(10 degrees, half the largest data step) comes with a
+        :class:`~quatspline.CurveWarning` naming the interval.
     converged : bool
         True: a solver that does not reach ``tol``, or a curve that misses the
         data by more than ``max(10 tol, 1e-12)`` rad when evaluated, raises
@@ -275,7 +275,7 @@ class QuaternionBSpline:
         if float(np.max(bounds)) > limit:  # else no need for the data steps
             limit = max(limit, 0.5 * float(np.max(relative_angles(data[:-1], data[1:]))))
         suspects = np.flatnonzero(bounds > limit)
-        swing, interval = self._swing_of(suspects.tolist()) if suspects.size else (0.0, 0)
+        swing, interval = self._swing_of(suspects.tolist(), limit) if suspects.size else (0.0, 0)
         if swing > limit:
             warnings.warn(
                 f"the fitted curve swings {swing:.3g} rad ({np.degrees(swing):.0f} degrees) away "
@@ -369,8 +369,12 @@ class QuaternionBSpline:
         self._fast.evaluate(tq, 0, out)
         return out
 
-    def _swing_of(self, intervals) -> tuple[float, int]:
-        """:func:`~quatspline.metrics.curve_swing` on a few intervals, on Python floats."""
+    def _swing_of(self, intervals, limit=0.0) -> tuple[float, int]:
+        """:func:`~quatspline.metrics.curve_swing` on a few intervals, on Python floats.
+
+        Only peaks near or above ``limit`` (rad) are refined: where the samples stay
+        below 0.8 of it, their maximum is returned.
+        """
         # Only these segments' rows as floats (the whole table would cost O(n)).
         rows = point_rows(self._fast, intervals)
         ends = self._data[intervals].tolist(), self._data[np.add(intervals, 1)].tolist()
@@ -379,7 +383,8 @@ class QuaternionBSpline:
 
         def distance(which, uu):
             out = np.empty(np.shape(uu))
-            for a, (i, u_row) in enumerate(zip(np.asarray(which).tolist(), np.asarray(uu).tolist())):
+            pairs = zip(np.asarray(which).tolist(), np.asarray(uu).tolist(), strict=True)
+            for a, (i, u_row) in enumerate(pairs):
                 g, p, r, t0, t1 = rows_of[i]
                 for b, u in enumerate(u_row):
                     out[a, b] = arc_distance_point(evaluate_point(g, t0 + (t1 - t0) * u, 0), p, r)
@@ -387,7 +392,7 @@ class QuaternionBSpline:
 
         fractions = [k / SWING_SAMPLES for k in range(1, SWING_SAMPLES)]
         sampled = distance(np.arange(len(intervals)), [fractions] * len(intervals))
-        swing, row = refine_swing(sampled, distance)
+        swing, row = refine_swing(sampled, distance, floor=limit)
         return swing, intervals[row]
 
     @functools.cached_property

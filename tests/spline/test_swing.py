@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from quatspline import ConvergenceError, CurveWarning, QuaternionBSpline, angle_between
 from quatspline.basis.segment import swing_bounds
-from quatspline.metrics import SWING_SAMPLES, arc_distance, curve_swing
+from quatspline.metrics import SWING_SAMPLES, arc_distance
 from quatspline.study.studies.robustness import synthetic_path
 
 
@@ -148,5 +148,12 @@ def test_the_fit_time_swing_check_agrees_with_max_swing():
     t, r = synthetic_path(33, np.deg2rad(15.0), 100.0, 0)
     with pytest.warns(CurveWarning):
         s = QuaternionBSpline(t, r)
-    swing, interval = s._swing_of(list(range(len(t) - 1)))
+    every = list(range(len(t) - 1))
+    swing, interval = s._swing_of(every)
     assert (swing, interval) == pytest.approx(s._swing, abs=1e-15)
+    # Checking against a limit refines the peaks near or above it, as max_swing does ...
+    assert s._swing_of(every, 0.5 * s.max_swing) == pytest.approx(s._swing, abs=1e-15)
+    # ... and far below it keeps the samples' maximum (no refinement needed to decide).
+    coarse = _sampled_swing(t, s._data, _curve(s), SWING_SAMPLES)
+    assert s._swing_of(every, 10.0 * s.max_swing)[0] == pytest.approx(coarse, abs=1e-15)
+    assert coarse < s.max_swing
