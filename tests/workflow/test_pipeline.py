@@ -281,6 +281,15 @@ def test_every_job_of_the_small_run_has_its_cost(small_run):
     ran = {p.name for p in (small_run / "results" / "benchmarks" / "rules").iterdir()}
     report_rules = {"report", "report_tables", "report_landing", "rule_costs"}
     assert set(costs.rule) == ran - report_rules
+    # A fresh run has no stale benchmark file: the current jobs the workflow lists for the
+    # table (costed_jobs) are every job that ran, one row each.
+    files = {
+        (p.parent.name, "" if p.stem == "job" else p.stem)
+        for p in (small_run / "results" / "benchmarks" / "rules").glob("*/*.tsv")
+        if p.parent.name not in report_rules
+    }
+    assert set(zip(costs.rule, costs.wildcards.fillna(""), strict=True)) == files
+    assert len(costs) == len(files)
     assert {"reference", "fit_case", "geometry_figures", "robustness", "design"} <= set(costs.rule)
     fits = costs[costs.rule == "fit_case"]
     # One fit job per geometry (every n of the grid in one interpreter).

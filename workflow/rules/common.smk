@@ -252,3 +252,20 @@ def costed_outputs():
     report_only = {f"{RESULTS}/report.md", f"{RESULTS}/claims.csv", f"{RESULTS}/report/landing.rst"}
     report_only |= {f"{RESULTS}/report/tables/{t}.html" for t in REPORT_TABLES} | {RULE_COSTS}
     return [p for p in all_outputs() if p not in report_only]
+
+
+def costed_jobs():
+    """``rule/stem`` of the benchmark file of every job that makes a costed output or a fit.
+
+    What rules.csv keeps: a reused results/ also holds the files of jobs a config change
+    dropped. The fits are intermediate (summary.csv gathers them): listed here by name.
+    """
+    paths = costed_outputs() + [f"{RESULTS}/fits/{g}/n{NS[0]}/summary.csv" for g in GEOMETRIES]
+    rules = [r for r in workflow.rules if r.benchmark is not None and r.name not in REPORT_RULES]
+    jobs = set()
+    for path in paths:
+        for r in rules:
+            if r.is_producer(path):
+                stem = Path(r.benchmark.apply_wildcards(r.get_wildcards(path))).stem
+                jobs.add(f"{r.name}/{stem}")
+    return sorted(jobs)

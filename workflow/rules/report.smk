@@ -80,6 +80,7 @@ rule rule_costs:
     params:
         bench_dir=lambda w, output: str(Path(output[0]).parent / "rules"),
         exclude=REPORT_RULES,
+        jobs=lambda w: costed_jobs(),  # after parsing: every rule is defined
     log:
         f"{LOGS}/report/rule_costs.log",
     script:

@@ -681,14 +681,15 @@ def user_tables_check(check_csvs, out_csv):
     collect_checks(check_csvs, out_csv)
 
 
-def rule_costs(bench_dir, out_csv, exclude=()):
+def rule_costs(bench_dir, out_csv, exclude=(), jobs=None):
     """``benchmarks/rules.csv``: every job's wall and CPU time and memory.
 
-    The report's own jobs (``exclude``) run after it and cannot be in it.
+    The report's own jobs (``exclude``) run after it and cannot be in it;
+    ``jobs`` (``rule/stem``) are the current ones, other benchmark files stale.
     """
     from quatspline.study.studies.rule_costs import rule_costs_table
 
-    write_csv(rule_costs_table(bench_dir, exclude), out_csv)
+    write_csv(rule_costs_table(bench_dir, exclude, jobs), out_csv)
 
 
 def map_reference(geometry_yaml, travel_range, rack_range, truth_grid, tol, truth_csv, check_csv):

@@ -4,7 +4,10 @@ Every rule writes ``benchmark:`` files ``RESULTS/benchmarks/rules/{rule}/{w=v,..
 (Snakemake's columns: wall time ``s``, ``max_rss`` in MB, ``cpu_time`` in s, ...).
 :func:`rule_costs_table` reads them into ``rule, wildcards, wall_s, cpu_s,
 max_rss_mb``; :func:`rule_costs_summary` sums them per rule. Timings: never
-compared between runs (like ``fit_seconds``).
+compared between runs (like ``fit_seconds``). A results directory reused after
+the config changed still holds the files of jobs the study no longer has (a
+geometry dropped, another grid); ``jobs`` (the workflow's current jobs) leaves
+them out.
 """
 
 from __future__ import annotations
@@ -18,16 +21,20 @@ __all__ = ["COLUMNS", "rule_costs_summary", "rule_costs_table"]
 COLUMNS = ["rule", "wildcards", "wall_s", "cpu_s", "max_rss_mb"]
 
 
-def rule_costs_table(bench_dir, exclude=()) -> pd.DataFrame:
+def rule_costs_table(bench_dir, exclude=(), jobs=None) -> pd.DataFrame:
     """One row per job benchmark file under ``bench_dir`` (rules in ``exclude`` left out).
 
     ``wildcards`` is the file's stem (``geometry=sedan,n=33``; empty for a rule
-    without wildcards). Raises ValueError for a file without Snakemake's columns.
+    without wildcards). ``jobs``: the ``rule/stem`` names of the current jobs
+    (e.g. ``design/geometry=sedan``, ``summary/job``); other files are stale and
+    left out (None: every file). Raises ValueError for a file without
+    Snakemake's columns.
     """
+    keep = None if jobs is None else set(jobs)
     rows = []
     for path in sorted(Path(bench_dir).glob("*/*.tsv")):
         rule = path.parent.name
-        if rule in exclude:
+        if rule in exclude or (keep is not None and f"{rule}/{path.stem}" not in keep):
             continue
         df = pd.read_csv(path, sep="\t")
         missing = {"s", "cpu_time", "max_rss"} - set(df.columns)
