@@ -17,7 +17,7 @@ MODEL = DoubleWishbone(load_geometry(REPO / "configs" / "suspension" / "hmmwv_fr
 
 
 def _source(t):
-    return MODEL.pose(t).rotation
+    return MODEL.rotation(t)  # pose(t).rotation without the hardpoints, the same numbers
 
 
 @pytest.mark.parametrize("tol", [1e-5, 1e-7, 1e-9])
@@ -60,3 +60,16 @@ def test_bench_exact_angular_velocity(benchmark, method):
     benchmark.extra_info.update(kind="exact angular_velocity", method=method, n=5)
     w = benchmark(f, travel)
     assert np.array_equal(w, MODEL.state(travel).omega_body)
+
+
+@pytest.mark.parametrize("n", [8, 2400])
+@pytest.mark.parametrize("method", ["rotation", "pose().rotation"])
+def test_bench_exact_rotation(benchmark, method, n):
+    # The design's source: 8 travels as in a certification's zoom round, 2400 as in its
+    # samples of a 300-point table; the orientation alone against the whole pose.
+    travel = np.linspace(-80.0, 80.0, n)
+    f = MODEL.rotation if method == "rotation" else (lambda t: MODEL.pose(t).rotation)
+    benchmark.group = f"exact rotation n={n}"
+    benchmark.extra_info.update(kind="exact rotation", method=method, n=n)
+    r = benchmark(f, travel)
+    assert np.array_equal(r.as_quat(), MODEL.pose(travel).rotation.as_quat())
