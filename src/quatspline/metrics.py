@@ -25,6 +25,7 @@ __all__ = [
     "arc_distance",
     "arc_distance_point",
     "curve_swing",
+    "refine_peaks",
     "refine_swing",
     "rotation_angle",
     "successive_angles",
@@ -33,8 +34,8 @@ __all__ = [
 #: Samples per data interval of :func:`curve_swing` (the interval's ends excluded).
 SWING_SAMPLES = 16
 _SWING_REFINE = 0.8  # sampled peaks at least this fraction of the largest are refined
-_SWING_ZOOM = 8  # points per bracket and round of the refinement
 _SWING_XTOL = 1e-6  # stop when every bracket is below this fraction of its interval
+_ZOOM = 8  # points per bracket and round of refine_peaks
 
 
 def rotation_angle(quat_xyzw: np.ndarray) -> np.ndarray:
@@ -224,11 +225,9 @@ def refine_swing(sampled, distance, floor: float = 0.0) -> tuple[float, int]:
     """Largest swing of a curve from its per-interval samples, the peaks refined.
 
     Every local maximum of ``[0, sampled[i], 0]`` (the swing vanishes at the
-    data) whose value is at least 0.8 of the largest sample is refined on the
-    bracket ``[u_{j-1}, u_{j+1}]`` of its neighbours: 8 evenly spaced points
-    per bracket and round (all brackets in one call of ``distance``), the
-    bracket shrunk to one spacing either side of the best point so far, until
-    every bracket is below 1e-6 of its interval (8 rounds from 16 samples).
+    data) whose value is at least 0.8 of the largest sample is refined by
+    :func:`refine_peaks` until every bracket is below 1e-6 of its interval (8
+    rounds from 16 samples).
     :func:`quatspline.design.certify.certify_max_error` locates a table's error
     the same way, to 1e-3: its errors are smooth humps, a swing's maximum is
     often a kink, whose value converges only linearly with the bracket.
@@ -252,32 +251,69 @@ def refine_swing(sampled, distance, floor: float = 0.0) -> tuple[float, int]:
     interval : int
         Row of ``sampled`` where it is largest.
     """
-    m, count = sampled.shape
     top = float(sampled.max()) if sampled.size else 0.0
-    interval_max = sampled.max(axis=1) if count else np.zeros(m)
-    best_row = int(np.argmax(interval_max)) if m else 0
+    best_row = int(np.argmax(sampled.max(axis=1))) if sampled.size else 0
     if not top > 0.0:
         return top, best_row
-    padded = np.pad(sampled, ((0, 0), (1, 1)))
-    core = padded[:, 1:-1]
     low = _SWING_REFINE * max(top, float(floor))
-    peak = (core >= padded[:, :-2]) & (core >= padded[:, 2:]) & (core >= low)
-    rows, cols = np.nonzero(peak)
+    rows, found, _, _ = refine_peaks(sampled, distance, low, _SWING_XTOL)
     if rows.size == 0:  # all below the floor: the samples' maximum
         return top, best_row
+    k = int(np.argmax(found))
+    return float(found[k]), int(rows[k])
+
+
+def refine_peaks(sampled, evaluate, threshold: float, xtol: float):
+    """Bounded maximisation of the sampled local maxima of functions that vanish at both ends.
+
+    Each row of ``sampled`` holds a function of ``u`` in [0, 1] at ``u = j / (s + 1)``,
+    ``j = 1..s``; it is 0 at ``u = 0`` and 1. Every local maximum of ``[0, row, 0]`` that
+    is positive and at least ``threshold`` is refined on the bracket ``[u_{j-1},
+    u_{j+1}]`` of its neighbours: 8 evenly spaced points per bracket and round (all
+    brackets in one call of ``evaluate``), the bracket shrunk to one spacing either side
+    of the best point so far, until every bracket is below ``xtol``. The bracket holds
+    the maximum wherever the samples resolve the peak (unimodal between the neighbours
+    of its best sample).
+
+    Parameters
+    ----------
+    sampled : ndarray, shape (m, s)
+        The samples.
+    evaluate : callable
+        ``evaluate(rows, u) -> (k, z)``: the functions of ``rows`` (k,) at ``u`` (k, z).
+    threshold : float
+        Smallest sampled peak refined.
+    xtol : float
+        Bracket width (fraction of [0, 1]) at which the refinement stops.
+
+    Returns
+    -------
+    rows : ndarray of int, shape (p,)
+        Row of each refined peak (a row may hold several).
+    found, found_u : ndarray, shape (p,)
+        The largest value found for each peak and its ``u``.
+    evaluations : int
+        Points evaluated.
+    """
+    count = sampled.shape[1]
+    padded = np.pad(sampled, ((0, 0), (1, 1)))
+    core = padded[:, 1:-1]
+    peak = (core >= padded[:, :-2]) & (core >= padded[:, 2:]) & (core >= threshold)
+    rows, cols = np.nonzero(peak & (core > 0.0))
     ue = np.arange(count + 2) / (count + 1)
     lo, hi = ue[cols], ue[cols + 2]
     found, found_u = core[rows, cols], ue[cols + 1]
-    zoom = np.arange(1, _SWING_ZOOM + 1) / (_SWING_ZOOM + 1)
-    while float(np.max(hi - lo)) > _SWING_XTOL:
+    zoom = np.arange(1, _ZOOM + 1) / (_ZOOM + 1)
+    evaluations = 0
+    while rows.size and float(np.max(hi - lo)) > xtol:
         uu = lo[:, None] + (hi - lo)[:, None] * zoom[None, :]
-        e = np.asarray(distance(rows, uu), dtype=float).reshape(uu.shape)
+        e = np.asarray(evaluate(rows, uu), dtype=float).reshape(uu.shape)
+        evaluations += e.size
         j = np.argmax(e, axis=1)
         k = np.arange(j.size)
         better = e[k, j] > found
         found = np.where(better, e[k, j], found)
         found_u = np.where(better, uu[k, j], found_u)
-        step = (hi - lo) / (_SWING_ZOOM + 1)
+        step = (hi - lo) / (_ZOOM + 1)  # new bracket: one zoom spacing either side
         lo, hi = np.maximum(found_u - step, lo), np.minimum(found_u + step, hi)
-    k = int(np.argmax(found))
-    return float(found[k]), int(rows[k])
+    return rows, found, found_u, evaluations

@@ -12,7 +12,8 @@ interval by interval:
 2. **Bounded maximisation in the worst intervals.** Every local maximum of the
    sampled sequence (padded with the zero error at the two table points) whose
    value is at least ``refine_fraction`` of the global sampled maximum is
-   refined on its bracket ``[u_{j-1}, u_{j+1}]``: 8 equally spaced points in
+   refined on its bracket ``[u_{j-1}, u_{j+1}]``
+   (:func:`quatspline.metrics.refine_peaks`): 8 equally spaced points in
    every bracket (all brackets in one vectorised call), the bracket shrunk to
    one spacing either side of the best point found, repeated until every
    bracket is below ``1e-3`` of its interval (4 rounds). The bracket holds the
@@ -40,12 +41,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from quatspline.metrics import rotation_angle
+from quatspline.metrics import refine_peaks, rotation_angle
 from quatspline.rotations.quaternion import cross3
 
 __all__ = ["Certificate", "certify_max_error", "error_along"]
 
-_ZOOM = 8  # points per bracket and round of the bounded maximisation
 _XTOL = 1e-3  # stop when every bracket is below this fraction of its interval
 
 
@@ -132,36 +132,20 @@ def certify_max_error(
     sampled = _errors(spline, source, grid.ravel()).reshape(m, samples)
     evaluations = sampled.size
 
-    # local maxima of [0, e_1, ..., e_s, 0] per interval, above the threshold
-    padded = np.pad(sampled, ((0, 0), (1, 1)))
-    core = padded[:, 1:-1]
-    is_peak = (core >= padded[:, :-2]) & (core >= padded[:, 2:])
     top = float(sampled.max())
-    rows, cols = np.nonzero(is_peak & (core >= refine_fraction * top) & (core > 0.0))
     interval_max = sampled.max(axis=1)
     best, best_t = top, float(grid.ravel()[int(np.argmax(sampled))])
+
+    def errors_at(rows, uu):
+        return _errors(spline, source, (t[rows, None] + h[rows, None] * uu).ravel())
+
+    rows, found, found_u, refined = refine_peaks(sampled, errors_at, refine_fraction * top, _XTOL)
+    evaluations += refined
     if rows.size:
-        ue = np.concatenate([[0.0], u, [1.0]])
-        lo, hi = ue[cols], ue[cols + 2]  # bracket [u_{j-1}, u_{j+1}] around sample j
-        base, width = t[rows], h[rows]
-        found, found_u = core[rows, cols], u[cols]
-        zoom = np.arange(1, _ZOOM + 1) / (_ZOOM + 1)
-        while float(np.max(hi - lo)) > _XTOL:
-            uu = lo[:, None] + (hi - lo)[:, None] * zoom[None, :]
-            e = _errors(spline, source, (base[:, None] + width[:, None] * uu).ravel())
-            e = e.reshape(uu.shape)
-            evaluations += e.size
-            j = np.argmax(e, axis=1)
-            k = np.arange(j.size)
-            better = e[k, j] > found
-            found = np.where(better, e[k, j], found)
-            found_u = np.where(better, uu[k, j], found_u)
-            step = (hi - lo) / (_ZOOM + 1)  # new bracket: one zoom spacing either side
-            lo, hi = np.maximum(found_u - step, lo), np.minimum(found_u + step, hi)
         np.maximum.at(interval_max, rows, found)
         k = int(np.argmax(found))
         if found[k] > best:
-            best, best_t = float(found[k]), float(base[k] + width[k] * found_u[k])
+            best, best_t = float(found[k]), float(t[rows[k]] + h[rows[k]] * found_u[k])
     residual = float(spline.residual)
     if residual > best:
         best = residual
