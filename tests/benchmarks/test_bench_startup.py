@@ -1,0 +1,25 @@
+"""Start of a pipeline job's Python: the steps module with the curves loaded on first use.
+
+Every job imports ``quatspline.study.steps``; the package loads its curves and metrics
+(scipy) only when a step uses them. Beside it, the same import with the curves loaded
+up front, as the package did before. Each round is a fresh interpreter.
+"""
+
+import subprocess
+import sys
+
+import pytest
+
+STARTS = {
+    "steps, curves on first use": "import quatspline.study.steps",
+    "steps, curves loaded up front": (
+        "import quatspline.study.steps, quatspline; quatspline.QuaternionBSpline"
+    ),
+}
+
+
+@pytest.mark.parametrize("method", list(STARTS))
+def test_bench_job_start(benchmark, method, rounds):
+    command = [sys.executable, "-c", STARTS[method]]
+    benchmark.extra_info.update(kind="job start", method=method, n=1)
+    benchmark.pedantic(subprocess.run, args=(command,), kwargs={"check": True}, rounds=rounds)
