@@ -259,13 +259,16 @@ def costed_jobs():
 
     What rules.csv keeps: a reused results/ also holds the files of jobs a config change
     dropped. The fits are intermediate (summary.csv gathers them): listed here by name.
+    Mapped to each job's log ("" for a rule without one), whose last line has its CPU time.
     """
     paths = costed_outputs() + [f"{RESULTS}/fits/{g}/n{NS[0]}/summary.csv" for g in GEOMETRIES]
     rules = [r for r in workflow.rules if r.benchmark is not None and r.name not in REPORT_RULES]
-    jobs = set()
+    jobs = {}
     for path in paths:
         for r in rules:
             if r.is_producer(path):
-                stem = Path(r.benchmark.apply_wildcards(r.get_wildcards(path))).stem
-                jobs.add(f"{r.name}/{stem}")
-    return sorted(jobs)
+                wildcards = r.get_wildcards(path)
+                stem = Path(r.benchmark.apply_wildcards(wildcards)).stem
+                log = r.log[0].apply_wildcards(wildcards) if r.log else ""
+                jobs[f"{r.name}/{stem}"] = str(log)
+    return dict(sorted(jobs.items()))

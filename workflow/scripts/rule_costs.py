@@ -5,4 +5,4 @@ from quatspline.study.steps import rule_costs
 
 sm = snakemake  # noqa: F821
 with job_log(sm.log[0]):
-    rule_costs(sm.params.bench_dir, sm.output[0], sm.params.exclude, list(sm.params.jobs))
+    rule_costs(sm.params.bench_dir, sm.output[0], sm.params.exclude, dict(sm.params.jobs))
