@@ -146,6 +146,14 @@ def _band_layout(n, k):
     return int(np.max(rows - cols)), int(np.max(cols - rows)), start_at, end_at
 
 
+_CSC_LAYOUTS: dict = {}  # (n, start key, end key) -> _System._csc_layout() (at most 64)
+
+
+def _end_key(cond):
+    """What of an end condition the Jacobian's sparsity depends on."""
+    return ("paper",) if cond.kind == "paper" else ("links", cond.link_width)
+
+
 class _System:
     """Residuals and Jacobian of the lifted system for fixed data and end conditions."""
 
@@ -287,14 +295,38 @@ class _System:
             _rot_t(eb) @ (a[:, None, None] * _jr(w[:-1] * a[:, None])),
             b[:, None, None] * _jr(w[1:] * b[:, None]),
         ]
-        if self._rows is None:
-            self._structure()
         flat = [v.reshape(-1) for v in vals]
         # e_{-1} has no x_{-2}: block family 0 at c = 0 refers to x_{-1} (col 0): valid.
         for cond in (self.start, self.end):
             flat.append(self._end_jacobian(cond, q, w).reshape(-1))
-        jac = csc_matrix((np.concatenate(flat), (self._rows, self._cols)), shape=(self.size,) * 2)
-        return jac
+        order, indices, indptr = self._csc_layout()
+        return csc_matrix(
+            (np.concatenate(flat)[order], indices, indptr), shape=(self.size,) * 2
+        )  # fmt: skip
+
+    def _csc_layout(self):
+        """(entry order, indices, indptr) of the Jacobian in CSC, shared by equal structures.
+
+        The matrix ``csc_matrix((values, (rows, cols)))`` would build from the
+        block entries, without building it: the entries are distinct (row,
+        col) pairs, so the conversion only permutes them.
+        """
+        key = (self.n, _end_key(self.start), _end_key(self.end))
+        layout = _CSC_LAYOUTS.get(key)
+        if layout is None:
+            if self._rows is None:
+                self._structure()
+            nnz = self._rows.size
+            probe = csc_matrix(
+                (np.arange(nnz, dtype=float), (self._rows, self._cols)), shape=(self.size,) * 2
+            )  # fmt: skip
+            if probe.nnz != nnz:
+                raise AssertionError("free-link Jacobian: repeated (row, col) entries")
+            layout = (probe.data.astype(np.intp), probe.indices.copy(), probe.indptr.copy())
+            if len(_CSC_LAYOUTS) >= 64:
+                _CSC_LAYOUTS.pop(next(iter(_CSC_LAYOUTS)))
+            _CSC_LAYOUTS[key] = layout
+        return layout
 
     def _end_jacobian(self, cond, q, w):
         """(3, cols) block of an end condition."""
