@@ -13,11 +13,18 @@ itself and its waited-for children) and its peak memory. Snakemake's
 every 30 s), so their ``cpu_time`` misses up to 30 s of a longer job;
 :func:`quatspline.study.studies.rule_costs.rule_costs_table` takes the log's
 count where there is one.
+
+A job's process also skips the interpreter's final garbage collections
+(``gc.freeze`` at exit): with pandas, scipy and matplotlib loaded they are
+millions of objects, about 0.5 s of CPU per job, to free memory the process
+is about to return anyway.
 """
 
 from __future__ import annotations
 
+import atexit
 import contextlib
+import gc
 import re
 import resource
 import sys
@@ -58,6 +65,21 @@ def read_job_cost(path) -> tuple[float, float] | None:
     return (float(match.group(1)), float(match.group(2))) if match else None
 
 
+_FREEZE_AT_EXIT = []
+
+
+def _skip_final_collections():
+    """Register ``gc.freeze`` to run at interpreter exit (once per process).
+
+    ``atexit`` runs before the interpreter's final collections; frozen objects
+    are skipped by them. Nothing else changes: objects still go by reference
+    counting, and exit handlers (file and recording flushes) still run.
+    """
+    if not _FREEZE_AT_EXIT:
+        atexit.register(gc.freeze)
+        _FREEZE_AT_EXIT.append(True)
+
+
 @contextlib.contextmanager
 def job_log(path):
     """Redirect ``sys.stderr`` to ``path`` (None: leave it) for the body; log a failure.
@@ -69,6 +91,7 @@ def job_log(path):
     if path is None:
         yield sys.stderr
         return
+    _skip_final_collections()
     with open(path, "w", encoding="utf-8") as log, contextlib.redirect_stderr(log):
         try:
             yield log
