@@ -173,6 +173,38 @@ def test_rotation_is_the_pose_rotation_bit_for_bit(all_models, travel, rack):
         all_models["hmmwv_front"].rotation(600.0)
 
 
+@settings(max_examples=40, deadline=None)
+@given(
+    travel=st.lists(st.floats(-80.0, 80.0), min_size=1, max_size=12),
+    rack=st.sampled_from([0.0, -35.0, 12.5]),
+)
+def test_order0_stops_give_the_exact_solves_bits(all_models, travel, rack):
+    # With order-0 fields asked for, the travel solve stops points on an order-0
+    # evaluation where the step passes whatever the derivative; with every field it
+    # takes the exact test on each point. The same angles and states, bit for bit.
+    t = np.asarray(travel)
+    r = np.full(t.size, rack)
+    for model in all_models.values():
+        th_exact, exact = model._theta(t, r, state=True)
+        th_fast, fast = model._theta(t, r, state=True, fields=("quat", "matrix", "theta"))
+        np.testing.assert_array_equal(th_fast, th_exact)
+        for name in ("quat", "matrix", "theta"):
+            np.testing.assert_array_equal(getattr(fast, name), getattr(exact, name))
+        np.testing.assert_array_equal(model._theta(t, r), th_exact)  # no state at all
+
+
+def test_order0_stop_needs_a_step_passing_with_margin():
+    from quatspline.suspension.travel_map import _EPS, _clearly_done
+
+    x = np.array([0.1, 0.1, 0.1, 0.1, 2.0, 0.1], dtype=np.longdouble)
+    last_x = x - np.array([1e-12, 1e-12, 1e-8, 1e-12, 1e-12, 1e-12], dtype=np.longdouble)
+    fp = np.full(6, 300.0, dtype=np.longdouble)
+    f = 300.0 * _EPS * np.array([3.3, 3.5, 1.0, 0.0, 6.6, np.nan], dtype=np.longdouble)
+    # passes; too close to the exact test's 4 eps; last step too long; f == 0;
+    # passes at |x| = 2 (the tolerance scales with |x|); not finite.
+    assert _clearly_done(f, x, fp, last_x).tolist() == [True, False, False, True, True, False]
+
+
 def test_gathered_fields_are_the_requested_ones(hmmwv):
     t = np.linspace(-80, 80, 17)
     _, full = hmmwv._map.theta(t, chain=True)

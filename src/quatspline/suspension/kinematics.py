@@ -259,7 +259,8 @@ class SuspensionCorner:
     def pose(self, travel, rack=0.0) -> Pose:
         """Upright rotation, wheel centre and all hardpoints at ``travel`` and ``rack`` (mm)."""
         t, ts, rs = self._inputs(travel, rack)
-        _, c = self._theta(ts, rs, state=True)
+        # Only what a pose holds: the travel solve can then stop on order-0 evaluations.
+        _, c = self._theta(ts, rs, state=True, fields=(*self._MOVING, "quat", "theta"))
         return self._finish(t, Pose, self._pose_from_chain(ts, c, rs), {})
 
     def rotation(self, travel, rack=0.0) -> Rotation:
@@ -377,7 +378,7 @@ class SuspensionCorner:
 
     def _angles(self, travel, rack):
         t, ts, rs = self._inputs(travel, rack)
-        _, c = self._theta(ts, rs, state=True)
+        _, c = self._theta(ts, rs, state=True, fields=("matrix",))
         camber, toe = self._alignment(c.matrix)
         return t.shape, camber.astype(float), toe.astype(float)
 

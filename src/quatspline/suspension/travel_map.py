@@ -154,13 +154,32 @@ class TravelMap:
             return th, ChainGather.select(self.chain.evaluate(th, order=1), fields)
         gather = ChainGather(th.size, fields) if chain else None
         active = np.arange(th.size)
+        # Where the last step was tiny, an order-0 pass finds the points that are done
+        # whatever the exact derivative (_clearly_done): no order-1 evaluation for them.
+        last_fp = np.full(th.size, np.nan, dtype=_X)
+        last_x = np.full(th.size, np.nan, dtype=_X)
+        may_skip = not chain or fields is not None
         for _ in range(max_iter):
             if active.size == 0:
                 return (th, gather.state()) if chain else th
-            c = self.chain.evaluate(th[active], order=1)
+            x = th[active]
+            if may_skip and np.any(np.isfinite(last_fp[active])):
+                c0 = self.chain.evaluate(x, order=0)
+                if gather is not None and not set(fields) <= set(vars(c0)):
+                    may_skip = False  # an order-1 field is asked for
+                else:
+                    f0 = self.direction * c0.travel - target[active]
+                    clear = _clearly_done(f0, x, last_fp[active], last_x[active])
+                    if np.any(clear):
+                        if gather is not None:
+                            gather.put(active, clear, c0)
+                        active, x = active[~clear], x[~clear]
+                        if active.size == 0:
+                            continue
+            c = self.chain.evaluate(x, order=1)
             f = self.direction * c.travel - target[active]
             fp = self.direction * c.d_travel
-            x = th[active]
+            last_fp[active], last_x[active] = fp, x
             a[active] = np.where(f < 0.0, x, a[active])
             b[active] = np.where(f > 0.0, x, b[active])
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -172,12 +191,35 @@ class TravelMap:
             if gather is not None:
                 gather.put(active, done, c)
             active = active[~done]
+        if active.size == 0:
+            return (th, gather.state()) if chain else th
         resid = self.direction * self.chain.evaluate(th[active], order=0).travel - target[active]
         raise ConvergenceError(
             f"travel -> lower-arm angle did not converge for {active.size} point(s)",
             iterations=max_iter,
             residual=float(np.max(np.abs(resid))),
         )
+
+
+def _clearly_done(f, x, last_fp, last_x) -> np.ndarray:
+    """Points whose Newton step ``-f / fp`` passes the stopping test whatever ``fp`` is.
+
+    :meth:`TravelMap.theta` stops a point at ``x`` when ``|fl(x - f/fp) - x| <=
+    4 eps max(1, |x|)``; the rounding of the subtraction adds at most
+    ``eps |x| / 2``, so ``|f / fp| <= 3.5 eps max(1, |x|)`` passes it.
+    ``last_fp`` is ``fp`` at the last iterate ``last_x``; within 1e-9 rad of it
+    the exact ``fp`` differs by a relative ``1e-9 |fpp / fp|``, below 1e-6
+    except within 1e-3 rad of a fold of the travel map (where Newton is
+    ill-posed anyway). So ``|f / last_fp| <= 3.4 eps max(1, |x|)`` passes the
+    exact test: the point stops at ``x`` as it would have, and its state is
+    the order-0 evaluation at ``x``, the same numbers. The others (and
+    ``f == 0``, done in any case) are left to the exact test.
+    """
+    scale = np.maximum(1.0, np.abs(x))
+    with np.errstate(invalid="ignore", over="ignore"):
+        near = np.abs(x - last_x) <= 1e-9 * scale
+        small = np.abs(f) <= (3.4 * _EPS * scale) * np.abs(last_fp)
+    return (f == 0.0) | (near & small & np.isfinite(f))
 
 
 class ChainGather:
