@@ -73,3 +73,19 @@ def test_bench_exact_rotation(benchmark, method, n):
     benchmark.extra_info.update(kind="exact rotation", method=method, n=n)
     r = benchmark(f, travel)
     assert np.array_equal(r.as_quat(), MODEL.pose(travel).rotation.as_quat())
+
+
+@pytest.mark.parametrize("n", [8, 2400])
+@pytest.mark.parametrize("method", ["order-0 stops", "order-1 every iteration"])
+def test_bench_travel_solve(benchmark, method, n):
+    # The travel solve of rotation(): points whose step passes whatever the derivative
+    # stop on an order-0 evaluation; asking for an order-1 field as well (omega) makes
+    # every iteration order 1, as before. The same angles and quaternions.
+    travel = np.linspace(-80.0, 80.0, n)
+    rack = np.zeros(n)
+    fields = ("quat",) if method == "order-0 stops" else ("quat", "omega")
+    benchmark.group = f"travel solve n={n}"
+    benchmark.extra_info.update(kind="travel solve", method=method, n=n)
+    th, state = benchmark(MODEL._theta, travel, rack, True, fields)
+    th_ref, ref = MODEL._theta(travel, rack, True, ("quat", "omega"))
+    assert np.array_equal(th, th_ref) and np.array_equal(state.quat, ref.quat)

@@ -142,7 +142,8 @@ def landing_rst(claims_csv, figures, provenance: str, out_rst, costs=None) -> No
             f"Cost of the run before the report: {int(total.jobs)} jobs, "
             f"{total.wall_s:.0f} s wall and {total.cpu_s:.0f} s CPU summed over the jobs, "
             f"at most {total.max_rss_mb:.0f} MB resident per job "
-            "(``results/benchmarks/rules.csv``, Snakemake's benchmark files):",
+            "(``results/benchmarks/rules.csv``: wall time from Snakemake's benchmark files, "
+            "CPU time from each job's own count at its end):",
             "",
         ]
         shown = costs.rename(columns={"wall_s": "wall s", "cpu_s": "CPU s",
