@@ -155,7 +155,7 @@ def test_lib_patterns_match_files():
     patterns = []
     for smk in RULES:
         for call in re.findall(r"\blib\(([^)]*)\)", smk.read_text()):
-            patterns += re.findall(r'"([^"]+)"', call)
+            patterns += re.findall(r'"([^"]+)"', call)[1:]  # the first: the record's name
         core = re.search(r"^CORE = \[(.*?)\]", smk.read_text(), re.S | re.M)
         if core:
             patterns += re.findall(r'"([^"]+)"', core.group(1))

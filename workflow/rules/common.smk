@@ -1,4 +1,7 @@
 # Shared names and helpers of the workflow (no rules here).
+import functools
+import hashlib
+import os
 import re
 from pathlib import Path
 
@@ -66,29 +69,52 @@ wildcard_constraints:
 SOURCES = Path(workflow.basedir) / "src" / "quatspline"
 
 
-def lib(*patterns):
-    """Library sources matching glob patterns, for a rule that runs no step (the benchmarks)."""
+def lib(name, *patterns):
+    """The code record ``name`` of the library sources matching glob patterns (no step)."""
     files = set()
     for pattern in patterns:
-        found = [str(p) for p in SOURCES.glob(pattern)]
+        found = [p.relative_to(SOURCES).as_posix() for p in SOURCES.glob(pattern)]
         if not found:
             raise ValueError(f"lib({pattern!r}): no file of src/quatspline matches")
         files.update(found)
-    return sorted(files)
+    return code_record(name, files)
 
 
 def step_code(script):
-    """Library sources the step called by workflow/scripts/{script}.py runs, from its imports.
+    """The code record of the library sources the step of workflow/scripts/{script}.py runs.
 
-    A code change reruns exactly the jobs that import the changed file
-    (quatspline.study.sources.step_sources).
+    The sources come from the step's imports (quatspline.study.sources.step_sources); a
+    change of one reruns exactly the jobs that import it (code_record).
     """
     text = (Path(workflow.basedir) / "workflow" / "scripts" / f"{script}.py").read_text()
     lines = re.findall(r"^from quatspline\.study\.steps import ([\w, ]+)$", text, re.M)
     steps = [name.strip() for line in lines for name in line.split(",")]
     if not steps:
         raise ValueError(f"workflow/scripts/{script}.py calls no quatspline.study.steps function")
-    return sorted({str(SOURCES / p) for step in steps for p in step_sources(step)})
+    return code_record(script, {p for step in steps for p in step_sources(step)})
+
+
+@functools.cache
+def _sha256(rel):
+    return hashlib.sha256((SOURCES / rel).read_bytes()).hexdigest()
+
+
+def code_record(name, rel_files):
+    """RESULTS/code/{name}.sha256: the sources' SHA-256 (sha256sum's format), one input.
+
+    One input file per job instead of its few dozen sources: Snakemake stats every input
+    of every ready job at each scheduling round. Rewritten (atomically) only when its
+    text changes, so its mtime moves, and the jobs that read it rerun, exactly when one
+    of the sources changes or the step imports another (touching a file reruns nothing).
+    """
+    text = "".join(f"{_sha256(rel)}  src/quatspline/{rel}\n" for rel in sorted(rel_files))
+    path = Path(RESULTS) / "code" / f"{name}.sha256"
+    if not path.is_file() or path.read_text() != text:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}")
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    return str(path)
 
 
 CORE = ["__init__.py", "errors.py", "metrics.py", "rotations/*.py", "basis/*.py", "fit/*.py",

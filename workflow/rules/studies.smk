@@ -69,7 +69,7 @@ rule solver_study:
 rule run_benchmarks:
     # Opt-in (`snakemake --cores 2 benchmarks`): timings are not reproducible.
     input:
-        code=lib(*CORE),
+        code=lib("run_benchmarks", *CORE),
         tests=str(Path(workflow.basedir) / "tests" / "benchmarks"),
     output:
         f"{RESULTS}/benchmarks/benchmarks.json",
