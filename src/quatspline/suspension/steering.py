@@ -33,7 +33,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from quatspline.suspension.closed_form import WORKING_DTYPE
-from quatspline.suspension.travel_map import ChainGather, _clearly_done
+from quatspline.suspension.travel_map import ChainGather, order0_stops
 
 __all__ = ["partials", "solve_theta"]
 
@@ -74,7 +74,7 @@ def solve_theta(chain, travel_map, travel, rack, state: bool = False, fields=Non
     target = travel.astype(_X)
     active = np.flatnonzero(rack != 0.0)
     # As in the un-steered solve: points done whatever the exact derivative stop
-    # after an order-0 evaluation (travel_map._clearly_done; the derivative's sign
+    # after an order-0 evaluation (travel_map.order0_stops; the derivative's sign
     # was checked at the last iterate, 1e-9 rad away).
     last_fp = np.full(th.size, np.nan, dtype=_X)
     last_x = np.full(th.size, np.nan, dtype=_X)
@@ -85,18 +85,11 @@ def solve_theta(chain, travel_map, travel, rack, state: bool = False, fields=Non
         x = th[active]
         if may_skip and np.any(np.isfinite(last_fp[active])):
             c0 = chain.evaluate(x, order=0, rack=rack[active])
-            if gather is not None and not set(fields) <= set(vars(c0)):
-                may_skip = False  # an order-1 field is asked for
-            else:
-                ok0 = (c0.h2_u > 0) & (c0.h2_t > 0) & (c0.sin_ab > 0)
-                f0 = c0.travel - target[active]
-                clear = ok0 & _clearly_done(f0, x, last_fp[active], last_x[active])
-                if np.any(clear):
-                    if gather is not None:
-                        gather.put(active, clear, c0)
-                    active = active[~clear]
-                    if active.size == 0:
-                        continue
+            ok0 = (c0.h2_u > 0) & (c0.h2_t > 0) & (c0.sin_ab > 0)
+            f0 = c0.travel - target[active]
+            active, may_skip = order0_stops(c0, f0, x, active, last_fp, last_x, gather, ok0)
+            if active.size == 0:
+                continue
         c = chain.evaluate(th[active], order=1, rack=rack[active])
         last_fp[active], last_x[active] = c.d_travel, th[active]
         ok = (c.h2_u > 0) & (c.h2_t > 0) & (c.sin_ab > 0) & (c.d_travel * travel_map.ds0 > 0)

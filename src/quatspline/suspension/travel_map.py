@@ -165,17 +165,11 @@ class TravelMap:
             x = th[active]
             if may_skip and np.any(np.isfinite(last_fp[active])):
                 c0 = self.chain.evaluate(x, order=0)
-                if gather is not None and not set(fields) <= set(vars(c0)):
-                    may_skip = False  # an order-1 field is asked for
-                else:
-                    f0 = self.direction * c0.travel - target[active]
-                    clear = _clearly_done(f0, x, last_fp[active], last_x[active])
-                    if np.any(clear):
-                        if gather is not None:
-                            gather.put(active, clear, c0)
-                        active, x = active[~clear], x[~clear]
-                        if active.size == 0:
-                            continue
+                f0 = self.direction * c0.travel - target[active]
+                active, may_skip = order0_stops(c0, f0, x, active, last_fp, last_x, gather)
+                if active.size == 0:
+                    continue
+                x = th[active]
             c = self.chain.evaluate(x, order=1)
             f = self.direction * c.travel - target[active]
             fp = self.direction * c.d_travel
@@ -199,6 +193,26 @@ class TravelMap:
             iterations=max_iter,
             residual=float(np.max(np.abs(resid))),
         )
+
+
+def order0_stops(state0, f0, x, active, last_fp, last_x, gather, ok=True):
+    """Stop the points of ``active`` that are done on their order-0 state (:func:`_clearly_done`).
+
+    ``state0`` is the chain's order-0 state at ``x = theta[active]``, ``f0`` the
+    residual there, ``last_fp``/``last_x`` (per point, all points) the derivative
+    and iterate of each point's last order-1 evaluation, ``ok`` an extra
+    condition (e.g. the point assembles). The stopped points' states go to
+    ``gather``. Returns (the points left, whether later iterations may stop
+    points this way: False where ``gather`` keeps an order-1 field).
+    """
+    if gather is not None and not gather.fields_in(state0):
+        return active, False
+    clear = ok & _clearly_done(f0, x, last_fp[active], last_x[active])
+    if np.any(clear):
+        if gather is not None:
+            gather.put(active, clear, state0)
+        active = active[~clear]
+    return active, True
 
 
 def _clearly_done(f, x, last_fp, last_x) -> np.ndarray:
@@ -243,6 +257,10 @@ class ChainGather:
         if fields is None:
             return state
         return SimpleNamespace(**{k: v for k, v in vars(state).items() if k in fields})
+
+    def fields_in(self, state) -> bool:
+        """Whether ``state`` has every field kept (not so where all are kept)."""
+        return self._keep is not None and self._keep <= set(vars(state))
 
     def put(self, active: np.ndarray, done: np.ndarray, state) -> None:
         """Keep the rows of ``state`` (evaluated at points ``active``) where ``done``."""
