@@ -15,15 +15,16 @@ every 30 s), so their ``cpu_time`` misses up to 30 s of a longer job;
 count where there is one.
 
 A job's process also skips the interpreter's final garbage collections
-(``gc.freeze`` at exit): with pandas, scipy and matplotlib loaded they are
-millions of objects, about 0.5 s of CPU per job, to free memory the process
-is about to return anyway.
+(``gc.freeze`` at exit): with pandas, scipy and matplotlib loaded they visit
+millions of objects (0.15-0.5 s of CPU per job, with the machine's speed) to
+free memory the process is about to return anyway.
 """
 
 from __future__ import annotations
 
 import atexit
 import contextlib
+import functools
 import gc
 import re
 import resource
@@ -65,19 +66,15 @@ def read_job_cost(path) -> tuple[float, float] | None:
     return (float(match.group(1)), float(match.group(2))) if match else None
 
 
-_FREEZE_AT_EXIT = []
-
-
+@functools.cache  # once per process
 def _skip_final_collections():
-    """Register ``gc.freeze`` to run at interpreter exit (once per process).
+    """Register ``gc.freeze`` to run at interpreter exit.
 
     ``atexit`` runs before the interpreter's final collections; frozen objects
     are skipped by them. Nothing else changes: objects still go by reference
     counting, and exit handlers (file and recording flushes) still run.
     """
-    if not _FREEZE_AT_EXIT:
-        atexit.register(gc.freeze)
-        _FREEZE_AT_EXIT.append(True)
+    atexit.register(gc.freeze)
 
 
 @contextlib.contextmanager

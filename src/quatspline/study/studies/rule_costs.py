@@ -7,12 +7,11 @@ max_rss_mb``; :func:`rule_costs_summary` sums them per rule. A job's CPU time
 comes from the cost line its log ends with
 (:func:`quatspline.study.job_log.read_job_cost`) where it has one: Snakemake
 samples a job every 0.5 s for its first 15 s and every 30 s after, so its
-``cpu_time`` misses up to 30 s of a longer job (a 26 s design job read 15 s).
-Timings: never
-compared between runs (like ``fit_seconds``). A results directory reused after
-the config changed still holds the files of jobs the study no longer has (a
-geometry dropped, another grid); ``jobs`` (the workflow's current jobs) leaves
-them out.
+``cpu_time`` misses up to 30 s of a longer job (a 27 s design job read 15 s).
+Timings: never compared between runs (like ``fit_seconds``). A results
+directory reused after the config changed still holds the files of jobs the
+study no longer has (a geometry dropped, another grid); ``jobs`` (the
+workflow's current jobs) leaves them out.
 """
 
 from __future__ import annotations
