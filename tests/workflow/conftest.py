@@ -9,9 +9,9 @@ import yaml
 REPO = Path(__file__).resolve().parents[2]
 
 
-def snakemake(*args, cwd, check=True):
-    """Run the repository's Snakefile in ``cwd``; returns the CompletedProcess."""
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(REPO / "Snakefile"), "-d", str(cwd), *args]
+def snakemake(*args, cwd, check=True, snakefile=REPO / "Snakefile"):
+    """Run the Snakefile (the repository's by default) in ``cwd``; returns the CompletedProcess."""
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(snakefile), "-d", str(cwd), *args]
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
     if check and proc.returncode != 0:
         raise AssertionError(

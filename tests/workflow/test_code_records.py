@@ -1,12 +1,10 @@
 """A job's library sources are one input, their hashes: a change reruns exactly its importers."""
 
 import shutil
-import subprocess
-import sys
 
 import pytest
 import yaml
-from conftest import REPO
+from conftest import REPO, snakemake
 
 pytestmark = pytest.mark.pipeline
 
@@ -28,10 +26,8 @@ def _copy(tmp):
 
 
 def _smk(work, *args):
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(work / "Snakefile"), "-d", str(work),
-           "--cores", "1", *args, "results/robustness.csv"]  # fmt: skip
-    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=work, check=False)
-    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    proc = snakemake("--cores", "1", *args, "results/robustness.csv", cwd=work,
+                     snakefile=work / "Snakefile")  # fmt: skip
     return proc.stdout + proc.stderr
 
 
