@@ -85,24 +85,30 @@ def solve_theta(chain, travel_map, travel, rack, state: bool = False, fields=Non
         x = th[active]
         if may_skip and np.any(np.isfinite(last_fp[active])):
             c0 = chain.evaluate(x, order=0, rack=rack[active])
-            ok0 = (c0.h2_u > 0) & (c0.h2_t > 0) & (c0.sin_ab > 0)
             f0 = c0.travel - target[active]
+            ok0 = _assembles(c0)
             active, may_skip = order0_stops(c0, f0, x, active, last_fp, last_x, gather, ok0)
             if active.size == 0:
                 continue
-        c = chain.evaluate(th[active], order=1, rack=rack[active])
-        last_fp[active], last_x[active] = c.d_travel, th[active]
-        ok = (c.h2_u > 0) & (c.h2_t > 0) & (c.sin_ab > 0) & (c.d_travel * travel_map.ds0 > 0)
+            x = th[active]
+        c = chain.evaluate(x, order=1, rack=rack[active])
+        last_fp[active], last_x[active] = c.d_travel, x
+        ok = _assembles(c) & (c.d_travel * travel_map.ds0 > 0)
         if not np.all(ok):
             k = active[np.flatnonzero(~ok)[0]]
             raise _unreachable(chain, travel[k], rack[k])
         step = (c.travel - target[active]) / c.d_travel
-        done = np.abs(step) <= 4.0 * _EPS * np.maximum(1.0, np.abs(th[active]))
-        th[active] = np.where(done, th[active], th[active] - step)
+        done = np.abs(step) <= 4.0 * _EPS * np.maximum(1.0, np.abs(x))
+        th[active] = np.where(done, x, x - step)
         if gather is not None:
             gather.put(active, done, c)
         active = active[~done]
     raise _unreachable(chain, travel[active[0]], rack[active[0]], "Newton did not converge")
+
+
+def _assembles(state) -> np.ndarray:
+    """Where the chain state assembles: both ball joints reached, the upright's frame defined."""
+    return (state.h2_u > 0) & (state.h2_t > 0) & (state.sin_ab > 0)
 
 
 def _unreachable(chain, travel, rack, why="the linkage does not assemble there"):
