@@ -34,6 +34,20 @@ def test_command_line_strings_become_the_numbers_the_schema_wants(config):
         coerce_config({**config, "n_points": ["3.5"]}, SCHEMA)
 
 
+@pytest.mark.parametrize("spelled,value", [("true", True), ("False", False), (" TRUE ", True)])
+def test_command_line_booleans_become_booleans(config, spelled, value):
+    # snakemake --config compiled_solves=true passes the string 'true'
+    config["compiled_solves"] = spelled
+    coerce_config(config, SCHEMA)
+    assert config["compiled_solves"] is value
+    check_schema(config, SCHEMA)
+
+
+def test_a_boolean_key_refuses_other_strings(config):
+    with pytest.raises(ValueError, match=r"config key 'compiled_solves': 'yes please' is not a b"):
+        coerce_config({**config, "compiled_solves": "yes please"}, SCHEMA)
+
+
 @pytest.mark.parametrize(
     "edit,message",
     [

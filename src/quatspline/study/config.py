@@ -54,8 +54,15 @@ def _load_yaml(path):
 
 
 def _coerce(value, schema: dict, where: str):
-    """``value`` with strings turned into the numbers that ``schema`` asks for."""
+    """``value`` with strings turned into the numbers and booleans that ``schema`` asks for."""
     kind = schema.get("type")
+    if isinstance(value, str) and kind == "boolean":
+        spelled = value.strip().lower()
+        if spelled not in ("true", "false"):
+            raise ValueError(
+                f"config key '{where}': {value!r} is not a boolean (the schema wants true or false)"
+            )
+        return spelled == "true"
     if isinstance(value, str) and kind in ("integer", "number"):
         try:
             number = float(value)
@@ -80,11 +87,12 @@ def _coerce(value, schema: dict, where: str):
 
 
 def coerce_config(config: dict, schema_path) -> None:
-    """Turn numeric strings into numbers where the schema wants numbers, in place.
+    """Turn numeric and boolean strings into what the schema wants, in place.
 
     ``snakemake --config n_points=[33]`` passes the list items as strings
-    (``['33']``); this makes such overrides behave like the same value in a
-    config file.
+    (``['33']``) and ``compiled_solves=true`` the string ``'true'``; this makes
+    such overrides behave like the same value in a config file (``true`` and
+    ``false`` in any case; other strings for a boolean key are an error).
     """
     schema = _load_yaml(schema_path)
     config.update(_coerce(dict(config), schema, ""))
