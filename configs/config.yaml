@@ -25,8 +25,9 @@ max_iter:
   fixed-point: 2000
   newton: 50
 # The fits on numba's compiled solves (quatspline.fit.compiled; needs the `fast` extra):
-# the same curves as the numpy path. Off by default: the study's cost is its exact truth,
-# not its fits, and numba's first compilation on a clean clone (~30 s) is not repaid here.
+# the same curves as the numpy path, to rounding. Off by default: the study's cost is its exact
+# truth, not its fits, and numba's first compilation on a clean clone (about 50 s of CPU,
+# docs/benchmarks.md) is not repaid here.
 compiled_solves: false
 
 # The paper's method, as plotted in its Figs. 3 and 4.
