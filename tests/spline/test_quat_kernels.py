@@ -76,3 +76,21 @@ def test_link_polynomials_match_dense_matrices(v, s):
     )
     prod = f.matrix(f.mul((np.ones(1), a, b), f.jr_inv(a1, b1)))[0]
     np.testing.assert_allclose(prod, rot @ quaternion.right_jacobian_inv(v), atol=1e-12)
+
+
+batch = arrays(np.float64, (6, 3), elements=st.floats(-3.0, 3.0))
+
+
+@given(batch)
+def test_batches_without_small_angles_take_the_same_values(v):
+    # exp and log skip the series where no angle of the batch is small; the values
+    # must be bit-for-bit those of the general path (a small angle appended).
+    tiny = np.array([[1e-5, 0.0, 0.0]])
+    big = v[np.sum(v * v, axis=1) >= 1e-5]
+    if big.size == 0:
+        return
+    mixed = np.concatenate([big, tiny])
+    assert np.array_equal(quaternion.exp(big), quaternion.exp(mixed)[:-1])
+    assert np.array_equal(quaternion.exp(big, 0.7), quaternion.exp(mixed, 0.7)[:-1])
+    q = quaternion.exp(mixed)
+    assert np.array_equal(quaternion.log(q[:-1]), quaternion.log(q)[:-1])

@@ -54,20 +54,22 @@ def mul(p, q):
     """Hamilton product ``p q`` of scalar-last quaternions."""
     px, py, pz, pw = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
     qx, qy, qz, qw = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    return np.stack(
-        [
-            pw * qx + px * qw + py * qz - pz * qy,
-            pw * qy - px * qz + py * qw + pz * qx,
-            pw * qz + px * qy - py * qx + pz * qw,
-            pw * qw - px * qx - py * qy - pz * qz,
-        ],
-        axis=-1,
-    )
+    # Written into one buffer: np.stack costs more than the products for small batches.
+    x = pw * qx + px * qw + py * qz - pz * qy
+    out = np.empty(x.shape + (4,), dtype=x.dtype)
+    out[..., 0] = x
+    out[..., 1] = pw * qy - px * qz + py * qw + pz * qx
+    out[..., 2] = pw * qz + px * qy - py * qx + pz * qw
+    out[..., 3] = pw * qw - px * qx - py * qy - pz * qz
+    return out
 
 
 def conj(q):
     """Conjugate (the inverse of a unit quaternion)."""
-    return np.concatenate([-q[..., :3], q[..., 3:]], axis=-1)
+    out = np.empty_like(q)
+    np.negative(q[..., :3], out=out[..., :3])
+    out[..., 3] = q[..., 3]
+    return out
 
 
 def _safe(x2, small):
@@ -84,6 +86,10 @@ def half_angle_terms(theta2, scale=1.0):
     """
     x2 = np.asarray(scale) ** 2 * theta2
     small = np.real(x2) < _SMALL_THETA2
+    if x2.ndim and not small.any():  # the closed form everywhere: the same values, faster
+        with np.errstate(invalid="ignore", divide="ignore"):
+            x = np.sqrt(x2)
+            return np.cos(0.5 * x), np.sin(0.5 * x) / x * scale
     with np.errstate(invalid="ignore", divide="ignore"):
         x = np.sqrt(_safe(x2, small))
         c_big = np.cos(0.5 * x)
@@ -100,7 +106,11 @@ def exp(phi, scale=1.0):
     """Unit quaternion of the rotation vector ``scale * phi`` (rad)."""
     phi = np.asarray(phi)
     c, k = half_angle_terms(dot3(phi, phi), scale)
-    return np.concatenate([phi * k[..., None], c[..., None]], axis=-1)
+    v = phi * k[..., None]
+    out = np.empty(v.shape[:-1] + (4,), dtype=np.result_type(v, c))
+    out[..., :3] = v
+    out[..., 3] = c
+    return out
 
 
 def log(q):
@@ -114,6 +124,10 @@ def log(q):
     w = q[..., 3] * sign
     s2 = dot3(v, v)
     small = np.real(s2) < _SMALL_THETA2 * np.real(w * w)
+    if s2.ndim and not small.any() and not np.iscomplexobj(q):  # the closed form everywhere
+        s = np.sqrt(s2)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return v * (2.0 * np.arctan2(s, w) / s)[..., None]
     with np.errstate(invalid="ignore", divide="ignore"):
         s = np.sqrt(_safe(s2, small))
         if np.iscomplexobj(q):
@@ -144,24 +158,28 @@ def rotate_inv(q, v):
 def as_matrix(q):
     """Rotation matrices (..., 3, 3) of unit quaternions."""
     x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=-2,
-    )
+    m00 = 1 - 2 * (y * y + z * z)
+    out = np.empty(m00.shape + (3, 3), dtype=m00.dtype)
+    out[..., 0, 0] = m00
+    out[..., 0, 1] = 2 * (x * y - z * w)
+    out[..., 0, 2] = 2 * (x * z + y * w)
+    out[..., 1, 0] = 2 * (x * y + z * w)
+    out[..., 1, 1] = 1 - 2 * (x * x + z * z)
+    out[..., 1, 2] = 2 * (y * z - x * w)
+    out[..., 2, 0] = 2 * (x * z - y * w)
+    out[..., 2, 1] = 2 * (y * z + x * w)
+    out[..., 2, 2] = 1 - 2 * (x * x + y * y)
+    return out
 
 
 def skew(v):
     """Cross-product matrices ``[v]x`` (..., 3, 3) of vectors (..., 3)."""
     x, y, z = v[..., 0], v[..., 1], v[..., 2]
-    zero = np.zeros_like(x)
-    return np.stack(
-        [np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1), np.stack([-y, x, zero], -1)],
-        axis=-2,
-    )
+    out = np.zeros(v.shape[:-1] + (3, 3), dtype=v.dtype)
+    out[..., 0, 1], out[..., 0, 2] = -z, y
+    out[..., 1, 0], out[..., 1, 2] = z, -x
+    out[..., 2, 0], out[..., 2, 1] = -y, x
+    return out
 
 
 def right_jacobian(phi):
