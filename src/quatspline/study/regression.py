@@ -60,7 +60,21 @@ TABLES = {
         "skip": ["detail", "quote"],
         "floor": {"measured": 1e-9},
     },
-    "convergence_orders.csv": {"keys": ["method", "boundary"], "exact": [], "skip": []},
+    # Orders are log-log slopes over n = 33..513 through errors down to 4e-14 rad (the
+    # core's absolute error at n = 513). The exact truth is float64-rounded: a change of
+    # its working-precision solve (the same root to a few 1e-19 rad) moved those errors by
+    # up to 2.2e-18 rad, 5e-5 of the smallest, and the orders by up to 1.7e-6 relative;
+    # a slope through it moves by at most 5e-5 / ln(513/33) / 3 ~ 7e-6 relative.
+    "convergence_orders.csv": {
+        "keys": ["method", "boundary"],
+        "exact": [],
+        "skip": [],
+        "rtols": {
+            c: 1e-5
+            for c in ("order_max", "order_interior", "order_abs", "order_interior_abs",
+                      "order_core_abs")
+        },
+    },
     "solver_study.csv": {
         "keys": ["geometry", "n", "variant"],
         "exact": ["fixed_point_iterations", "newton_iterations"],

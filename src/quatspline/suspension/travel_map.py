@@ -22,7 +22,10 @@ __all__ = ["ChainGather", "TravelMap", "hermite_inverse"]
 _X = WORKING_DTYPE
 _EPS = np.finfo(_X).eps
 _SCAN_STEP = np.deg2rad(0.25)
-_TABLE_SIZE = 257
+_TABLE_SIZE = 1025
+# The table's slope takes the first Newton step where it is this close to exact
+# (relative): the step then lands below working precision (TravelMap._table_step).
+_SLOPE_RTOL = 1e-7
 
 
 def hermite_inverse(u, h, a, b, da, db):
@@ -37,6 +40,15 @@ def hermite_inverse(u, h, a, b, da, db):
         + u * (1.0 - u) ** 2 * h / da
         + u * u * (3.0 - 2.0 * u) * b
         - u * u * (1.0 - u) * h / db
+    )
+
+
+def hermite_slope(u, h, a, b, da, db):
+    """``d theta / d g`` of :func:`hermite_inverse` at fraction ``u`` (rad/mm)."""
+    return (
+        6.0 * u * (1.0 - u) * (b - a) / h
+        + (1.0 - u) * (1.0 - 3.0 * u) / da
+        - u * (2.0 - 3.0 * u) / db
     )
 
 
@@ -80,6 +92,27 @@ class TravelMap:
             raise ValueError(
                 f"geometry {chain.geometry.name!r}: travel is not monotone in the lower-arm angle"
             )
+        self._slope_ok = None
+        self.slope_error = self._slope_error(grid)
+        self._slope_ok = self.slope_error <= _SLOPE_RTOL
+
+    def _slope_error(self, grid) -> np.ndarray:
+        """Relative error of :meth:`_start`'s slope ``d theta/d g`` per table interval.
+
+        The largest over three points of each interval (where a cubic Hermite's
+        derivative error peaks) against the exact ``ds/dtheta``; ``inf`` where
+        not finite. It bounds the error of the first Newton step of
+        :meth:`theta`, which takes that slope where it is below ``_SLOPE_RTOL``
+        (inside the usual travel range; not near the reach limits, where
+        ``ds/dtheta`` falls to zero).
+        """
+        u = np.array([0.21, 0.5, 0.79], dtype=_X)
+        probe = grid[:-1, None] + (grid[1:] - grid[:-1])[:, None] * u
+        state = self.chain.evaluate(probe.ravel(), order=1)
+        _, _, _, slope = self._start(self.direction * state.travel)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            err = np.abs(slope * (self.direction * state.d_travel) - 1.0).reshape(probe.shape)
+        return np.where(np.isfinite(err), err, np.inf).max(axis=1)
 
     def regularity(self, theta: np.ndarray) -> np.ndarray:
         """Positive where the chain assembles and travel is monotone (same sign as at 0)."""
@@ -114,28 +147,39 @@ class TravelMap:
         return inside
 
     def _start(self, target: np.ndarray):
-        """Bracket ``[a, b]`` of the table and the cubic Hermite start in it."""
+        """Bracket ``[a, b]`` of the table, the cubic Hermite start in it and its slope.
+
+        The slope is ``d theta/d g`` of the Hermite there (rad/mm; NaN where the
+        start falls back to the secant or the interval's slope is not within
+        ``_SLOPE_RTOL``, :meth:`_slope_error`).
+        """
         grid, gg, dg = self._theta_grid, self._g_grid, self._dg_grid
         k = np.clip(np.searchsorted(gg, target), 1, grid.size - 1)
         a, b = grid[k - 1].copy(), grid[k].copy()
         h = gg[k] - gg[k - 1]
         u = (target - gg[k - 1]) / h
         th = hermite_inverse(u, h, a, b, dg[k - 1], dg[k])
-        secant = a + u * (b - a)
-        th = np.where(np.isfinite(th) & (th >= a) & (th <= b), th, secant)
-        return a, b, th
+        hermite = np.isfinite(th) & (th >= a) & (th <= b)
+        th = np.where(hermite, th, a + u * (b - a))
+        if self._slope_ok is not None:  # NaN in the intervals where the slope is poor
+            hermite &= self._slope_ok[k - 1]
+        slope = np.where(hermite, hermite_slope(u, h, a, b, dg[k - 1], dg[k]), np.nan)
+        return a, b, th, slope
 
     def theta(self, travel: np.ndarray, max_iter: int = 200, chain: bool = False, fields=None):
         """Lower-arm angle (rad, working precision) at travels (mm) inside :attr:`travel_limits`.
 
-        Newton steps on ``s(theta) - travel`` with the exact ``ds/dtheta`` from
-        a cubic Hermite start on the 257-point table (both ``s`` and
-        ``ds/dtheta`` known there, so the start is good to ~1e-12 rad and two
-        steps reach working precision), falling back to bisection whenever a
-        step leaves the current bracket. A point is done when the next step is
-        below ``4 eps max(1, |theta|)``; the angle returned is the iterate the
-        chain was last evaluated at, which that step shows to be within
-        working precision of the root.
+        Newton steps on ``s(theta) - travel`` from a cubic Hermite start on the
+        1025-point table (both ``s`` and ``ds/dtheta`` known there, so the
+        start is good to ~1e-12 rad), falling back to bisection whenever a
+        step leaves the current bracket. The first step takes the table's slope
+        (:meth:`_table_step`: it lands within ~1e-20 rad of the root, as an
+        exact step does), the later ones the exact ``ds/dtheta``; with only
+        order-0 fields asked for, the usual solve costs two order-0
+        evaluations. A point is done when the next step is below ``4 eps
+        max(1, |theta|)``; the angle returned is the iterate the chain was last
+        evaluated at, which that step shows to be within working precision of
+        the root.
 
         ``chain=True`` returns ``(theta, state)``: the chain's order-1 state at
         those angles (:meth:`ClosedFormChain.evaluate` fields), gathered from
@@ -149,7 +193,7 @@ class TravelMap:
         """
         # the float64 limits may round just outside the working-precision range
         target = np.clip(self.direction * np.asarray(travel, dtype=_X), *self._g_grid[[0, -1]])
-        a, b, th = self._start(target)
+        a, b, th, slope = self._start(target)
         if chain and th.size == 0:
             return th, ChainGather.select(self.chain.evaluate(th, order=1), fields)
         gather = ChainGather(th.size, fields) if chain else None
@@ -159,6 +203,8 @@ class TravelMap:
         last_fp = np.full(th.size, np.nan, dtype=_X)
         last_x = np.full(th.size, np.nan, dtype=_X)
         may_skip = not chain or fields is not None
+        if th.size and np.all(np.isfinite(slope)):
+            self._table_step(th, a, b, slope, target, last_fp, last_x)
         for _ in range(max_iter):
             if active.size == 0:
                 return (th, gather.state()) if chain else th
@@ -193,6 +239,28 @@ class TravelMap:
             iterations=max_iter,
             residual=float(np.max(np.abs(resid))),
         )
+
+    def _table_step(self, th, a, b, slope, target, last_fp, last_x):
+        """The first Newton step of :meth:`theta`: an order-0 evaluation and the table's slope.
+
+        The start is within ~1e-12 rad of the root and the slope within a relative
+        ``_SLOPE_RTOL`` of the exact ``1/g'`` (:meth:`_slope_error`; about 1e-9
+        over the usual +-80 mm), so the step lands within ``1e-12 * _SLOPE_RTOL``
+        rad of it, below working precision as an exact Newton step does; the
+        order-1 evaluation that step would take is saved. No point stops here, so
+        every caller, whatever fields it asks for, goes on from the same iterates
+        (the same bits); the slope stands in for ``g'`` in the next stopping test
+        (:func:`_clearly_done`, whose margin covers a relative 1e-6). Taken only
+        where every point's slope is usable. Updates ``th``, the brackets and
+        ``last_fp``/``last_x`` in place.
+        """
+        f = self.direction * self.chain.evaluate(th, order=0).travel - target
+        a[:] = np.where(f < 0.0, th, a)
+        b[:] = np.where(f > 0.0, th, b)
+        new = th - f * slope
+        inside = (np.isfinite(new) & (new > a) & (new < b)) | (f == 0.0)
+        last_fp[:], last_x[:] = 1.0 / slope, th
+        th[:] = np.where(inside, new, 0.5 * (a + b))
 
 
 def order0_stops(state0, f0, x, active, last_fp, last_x, gather, ok=True):
