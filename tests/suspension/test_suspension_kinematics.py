@@ -1,5 +1,7 @@
 """Closed-form double wishbone: design pose, constraints, range, shapes and bad travel."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -299,3 +301,30 @@ def test_whole_reachable_range_property(models, u):
         for a, b in LINKS:
             d = np.linalg.norm(p.points[a][0] - p.points[b][0])
             assert abs(d - np.linalg.norm(g[a] - g[b])) <= 1e-9  # the issue's bound
+
+
+@pytest.mark.parametrize("name", ["hmmwv_front", "bmw_e90_front"])
+def test_first_step_on_the_table_slope_lands_on_the_exact_root(name):
+    # The travel solve's first Newton step takes the start table's slope where it is
+    # within 1e-7 of the exact one (checked per interval when the model is built):
+    # everywhere over the study's +-80 mm. With that step turned off (every slope
+    # unusable: an order-1 evaluation and the exact slope instead), the same roots to
+    # working precision, and the reach limits, where the slope is unusable, still solve.
+    from quatspline.suspension import load_model
+    from quatspline.suspension.travel_map import _EPS, _SLOPE_RTOL
+
+    path = Path(__file__).resolve().parents[2] / "configs" / "suspension" / f"{name}.yaml"
+    fast, exact = load_model(path), load_model(path)
+    exact._map._slope_ok[:] = False
+    t = np.linspace(-80.0, 80.0, 801)
+    _, _, _, slope = fast._map._start(fast._map.direction * t.astype(np.longdouble))
+    assert np.all(np.isfinite(slope))
+    k = np.searchsorted(fast._map._g_grid, fast._map.direction * t.astype(np.longdouble))
+    assert fast._map.slope_error[np.clip(k - 1, 0, None)].max() <= _SLOPE_RTOL
+    assert np.max(np.abs(fast._map.theta(t) - exact._map.theta(t))) <= 8 * _EPS
+    lo, hi = fast._map.travel_limits
+    edge = np.array([lo + 1e-3, 0.0, hi - 1e-3])
+    assert np.max(np.abs(fast._map.theta(edge) - exact._map.theta(edge))) <= 8 * _EPS
+    np.testing.assert_array_equal(  # a travel solve and the pose agree bit for bit
+        fast.rotation(t).as_quat(), fast.pose(t).rotation.as_quat()
+    )
