@@ -59,6 +59,13 @@ class TravelMap:
     ----------
     chain : ClosedFormChain
 
+    Attributes
+    ----------
+    slope_error : ndarray, shape (1024,)
+        Relative error of the start table's slope per interval
+        (:meth:`_slope_error`); the first Newton step takes that slope where it
+        is at most 1e-7.
+
     Raises
     ------
     ValueError
@@ -92,7 +99,7 @@ class TravelMap:
             raise ValueError(
                 f"geometry {chain.geometry.name!r}: travel is not monotone in the lower-arm angle"
             )
-        self._slope_ok = None
+        self._slope_ok = np.ones(grid.size - 1, dtype=bool)  # while the check measures them
         self.slope_error = self._slope_error(grid)
         self._slope_ok = self.slope_error <= _SLOPE_RTOL
 
@@ -161,9 +168,8 @@ class TravelMap:
         th = hermite_inverse(u, h, a, b, dg[k - 1], dg[k])
         hermite = np.isfinite(th) & (th >= a) & (th <= b)
         th = np.where(hermite, th, a + u * (b - a))
-        if self._slope_ok is not None:  # NaN in the intervals where the slope is poor
-            hermite &= self._slope_ok[k - 1]
-        slope = np.where(hermite, hermite_slope(u, h, a, b, dg[k - 1], dg[k]), np.nan)
+        usable = hermite & self._slope_ok[k - 1]
+        slope = np.where(usable, hermite_slope(u, h, a, b, dg[k - 1], dg[k]), np.nan)
         return a, b, th, slope
 
     def theta(self, travel: np.ndarray, max_iter: int = 200, chain: bool = False, fields=None):
