@@ -91,24 +91,27 @@ def test_bench_travel_solve(benchmark, method, n):
     assert np.array_equal(th, th_ref) and np.array_equal(state.quat, ref.quat)
 
 
-# The same model with the table's first Newton step turned off: every slope unusable, so
-# the first step takes an order-1 evaluation and the exact ds/dtheta.
-EXACT_FIRST = DoubleWishbone(load_geometry(REPO / "configs" / "suspension" / "hmmwv_front.yaml"))
-EXACT_FIRST._map._slope_ok[:] = False
+@pytest.fixture(scope="module")
+def exact_first():
+    """The same model with the table's first Newton step turned off: every slope unusable,
+    so the first step takes an order-1 evaluation and the exact ds/dtheta."""
+    model = DoubleWishbone(load_geometry(REPO / "configs" / "suspension" / "hmmwv_front.yaml"))
+    model._map._slope_ok[:] = False
+    return model
 
 
 @pytest.mark.parametrize("n", [8, 2400])
 @pytest.mark.parametrize("first_step", ["table slope", "exact slope"])
-def test_bench_travel_first_step(benchmark, first_step, n):
+def test_bench_travel_first_step(benchmark, exact_first, first_step, n):
     # rotation()'s travel solve: the first Newton step on an order-0 evaluation and the
     # table's slope, against an order-1 evaluation and the exact one. The same roots to
     # working precision (a few eps of the longdouble angle).
     from quatspline.suspension.travel_map import _EPS
 
-    model = MODEL if first_step == "table slope" else EXACT_FIRST
+    model = MODEL if first_step == "table slope" else exact_first
     travel = np.linspace(-80.0, 80.0, n)
     benchmark.group = f"travel first step n={n}"
     benchmark.extra_info.update(kind="travel solve", method=first_step, n=n)
     th = benchmark(model._map.theta, travel)
-    other = (EXACT_FIRST if model is MODEL else MODEL)._map.theta(travel)
+    other = (exact_first if model is MODEL else MODEL)._map.theta(travel)
     assert np.max(np.abs(th - other)) <= 8 * _EPS
